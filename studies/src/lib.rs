@@ -2,6 +2,7 @@
 //! Studies use the back ends in `methods/` and the core; nothing below depends on them.
 
 pub mod cli;
+pub mod frames;
 pub mod methods;
 pub mod reproduce;
 pub mod run;

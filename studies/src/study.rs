@@ -276,6 +276,26 @@ pub fn log_slope(points: &[(f64, f64)], x0: f64, x1: f64) -> f64 {
     num / den
 }
 
+/// Trapezoidal integral of samples y(t).
+pub fn trapezoid(t: &[f64], y: &[f64]) -> f64 {
+    t.windows(2).zip(y.windows(2)).map(|(a, b)| 0.5 * (a[1] - a[0]) * (b[0] + b[1])).sum()
+}
+
+/// Where a sampled rate(eta) first reaches `target`, interpolated linearly in log eta
+/// (linearly in eta from eta = 0); NaN if never bracketed.
+pub fn log_crossing(scan: &[(f64, f64)], target: f64) -> f64 {
+    let mut s: Vec<(f64, f64)> = scan.iter().copied().filter(|p| p.1.is_finite()).collect();
+    s.sort_by(|a, b| a.0.total_cmp(&b.0));
+    for w in s.windows(2) {
+        let ((e0, g0), (e1, g1)) = (w[0], w[1]);
+        if (g0 - target) * (g1 - target) <= 0.0 && g0 != g1 {
+            let f = (target - g0) / (g1 - g0);
+            return if e0 > 0.0 { (e0.ln() + f * (e1.ln() - e0.ln())).exp() } else { e0 + f * (e1 - e0) };
+        }
+    }
+    f64::NAN
+}
+
 /// The git commit and the date, for report headers.
 pub fn provenance() -> (String, String) {
     let date = std::process::Command::new("date")
@@ -332,4 +352,24 @@ pub fn object(pairs: Vec<(&str, Value)>) -> Value {
         m.insert(k.to_string(), v);
     }
     Value::Object(m)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn crossing_interpolates_in_log_eta() {
+        let s = [(0.0, 0.2), (0.1, 0.3), (1.0, 0.5)];
+        assert!((log_crossing(&s, 0.25) - 0.05).abs() < 1e-12);
+        assert!((log_crossing(&s, 0.4) - 0.1f64.sqrt()).abs() < 1e-12);
+        assert!(log_crossing(&s, 0.9).is_nan());
+    }
+
+    #[test]
+    fn trapezoid_integrates_a_line_exactly() {
+        let t = [0.0, 0.5, 2.0];
+        let y: Vec<f64> = t.iter().map(|x| 3.0 * x + 1.0).collect();
+        assert!((trapezoid(&t, &y) - 8.0).abs() < 1e-14);
+    }
 }

@@ -12,6 +12,8 @@ mod rt;
 mod shock_tube;
 mod uniform;
 
+pub use rt::growth_rate as rt_growth_rate;
+
 use super::Generator;
 
 static GENERATORS: &[&dyn Generator] = &[

@@ -15,6 +15,17 @@ use crate::state::FieldKind;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
+/// Chandrasekhar's growth rate gamma / sqrt(kg) of the sharp interface, gamma^2 / (kg) =
+/// A_t - (kA)^2 / (kg) (zero where the field stabilises); with `cells_per_wavelength` the
+/// magnetic term uses the discrete wavenumber k' = sin(k dy/2) / (dy/2).
+pub fn growth_rate(atwood: f64, field: f64, cells_per_wavelength: Option<usize>) -> f64 {
+    let r = cells_per_wavelength.map_or(1.0, |n| {
+        let x = PI / n as f64;
+        x.sin() / x
+    });
+    (atwood - field * r * r).max(0.0).sqrt()
+}
+
 #[derive(Clone, Copy, Debug, Deserialize, Serialize, PartialEq, Eq)]
 #[serde(rename_all = "lowercase")]
 enum Pressure {

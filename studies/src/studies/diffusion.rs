@@ -21,9 +21,10 @@
 //!
 //! Every run has a fixed time step (`method.dt`), so that C is exactly the value plotted.
 
-use crate::study::{object, run_cases, write_csv, Agreement, Case, CaseSpec, Claim, Context, Report, Study, StudyError};
+use crate::study::{log_crossing, object, run_cases, write_csv, Agreement, Case, CaseSpec, Claim, Context, Report, Study, StudyError};
 use flipmhd::mesh::centroid;
 use flipmhd::output::figures::{line_plot, Axes, Series, Style};
+use flipmhd::scene::generators::rt_growth_rate;
 use serde_json::{json, Value};
 use std::collections::BTreeMap;
 use std::f64::consts::PI;
@@ -385,28 +386,6 @@ fn rt_fit(case: &Case, r: &Rt) -> RtFit {
     let pts: Vec<(f64, f64)> = t.iter().copied().zip(e.iter().copied()).collect();
     let gamma = 0.5 * crate::study::log_slope(&pts, RT_T0, t1);
     RtFit { gamma, t1, c_actual, wall_s, time_per_step_s, stopped: None }
-}
-
-/// Where a sampled rate(eta) first reaches `target`, interpolated linearly in log eta
-/// (linearly from eta = 0); NaN if never bracketed.
-fn crossing(scan: &[(f64, f64)], target: f64) -> f64 {
-    let mut s: Vec<(f64, f64)> = scan.iter().copied().filter(|p| p.1.is_finite()).collect();
-    s.sort_by(|a, b| a.0.total_cmp(&b.0));
-    for w in s.windows(2) {
-        let ((e0, g0), (e1, g1)) = (w[0], w[1]);
-        if (g0 - target) * (g1 - target) <= 0.0 && g0 != g1 {
-            let f = (target - g0) / (g1 - g0);
-            return if e0 > 0.0 { (e0.ln() + f * (e1.ln() - e0.ln())).exp() } else { e0 + f * (e1 - e0) };
-        }
-    }
-    f64::NAN
-}
-
-/// Chandrasekhar with the discrete k' = sin(k dy/2)/(dy/2) in the magnetic term (k = 1).
-fn theory_kprime(field: f64, ny: usize) -> f64 {
-    let x = PI / ny as f64;
-    let r = x.sin() / x;
-    (ATWOOD - field * r * r).max(0.0).sqrt()
 }
 
 fn f3(x: f64) -> String {
@@ -1047,14 +1026,14 @@ impl Study for Diffusion {
                 let scan: Vec<(f64, f64)> =
                     plan.rt_eta_lumped.iter().filter_map(|&e| rt_find("lumped", ROW3, n2, c, e).map(|f| (e, f.gamma))).collect();
                 let g0 = rt_find("lumped", ROW3, n2, c, 0.0).map_or(f64::NAN, |f| f.gamma);
-                let eta_double = crossing(&scan, 2.0 * g0);
+                let eta_double = log_crossing(&scan, 2.0 * g0);
                 let exact_scan: Vec<(f64, f64)> =
                     plan.rt_eta_exact.iter().filter_map(|&e| rt_find("exact", ROW3, n2, c, e).map(|f| (e, f.gamma))).collect();
-                let eta_equiv = if exact_scan.is_empty() { f64::NAN } else { crossing(&exact_scan, g0) };
+                let eta_equiv = if exact_scan.is_empty() { f64::NAN } else { log_crossing(&exact_scan, g0) };
                 let ppm_scan: Vec<(f64, f64)> =
                     plan.rt_eta_ppm.iter().filter_map(|&e| rt_find("ppm", ROW3, n2, c, e).map(|f| (e, f.gamma))).collect();
                 let gp0 = rt_find("ppm", ROW3, n2, c, 0.0).map_or(f64::NAN, |f| f.gamma);
-                let eta_double_ppm = if ppm_scan.is_empty() { f64::NAN } else { crossing(&ppm_scan, 2.0 * gp0) };
+                let eta_double_ppm = if ppm_scan.is_empty() { f64::NAN } else { log_crossing(&ppm_scan, 2.0 * gp0) };
                 let ge0 = rt_find("exact", ROW3, n2, c, 0.0).map_or(f64::NAN, |f| f.gamma);
                 let grid = |e: f64| alfven3 * dy / e;
                 let rm = |e: f64| alfven3 * lambda / e;
@@ -1169,8 +1148,12 @@ impl Study for Diffusion {
             }
         }
         growth_series.push(
-            Series::new("theory (k'), 0.60: 0.093", vec![(0.08, theory_kprime(ROW3, 15)), (1.2, theory_kprime(ROW3, 15))], Style::Line)
-                .with_color(7),
+            Series::new(
+                "theory (k'), 0.60: 0.093",
+                vec![(0.08, rt_growth_rate(ATWOOD, ROW3, Some(15))), (1.2, rt_growth_rate(ATWOOD, ROW3, Some(15)))],
+                Style::Line,
+            )
+            .with_color(7),
         );
         growth_series
             .push(Series::new("paper's FLIP, 0.62: 0.072", vec![(0.08, PAPER_ROW4), (1.2, PAPER_ROW4)], Style::Dashed).with_color(5));
@@ -1340,7 +1323,7 @@ impl Study for Diffusion {
             agree: Agreement::Partly,
             note: format!(
                 "Rm = A lambda / eta, grid Rm = A dy / eta, C = A dt / dy. The lumped rate at eta = 0 is already {:.1}x the k' theory, so doubling it needs a large eta; the exact-inverse equivalent, the more direct measure of the lumped inverse's resistivity, is the one near the paper's 17. Neither follows 16 C: the lumped growth does not depend on dt.",
-                lumped_g0_span.0 / theory_kprime(ROW3, 15)
+                lumped_g0_span.0 / rt_growth_rate(ATWOOD, ROW3, Some(15))
             ),
         });
         claims.push(Claim {
@@ -1473,7 +1456,7 @@ impl Study for Diffusion {
             skipped_ladder.iter().map(|j| format!("Rm {} at {} cells, C = {}", j["rm"], j["n"], j["C"])).collect::<Vec<_>>().join("; ")
         };
         let (ppm_u_lo, ppm_u_hi) = span(&ppm_u_ratio);
-        let lumped_over_theory = lumped_g0_span.0 / theory_kprime(ROW3, 15);
+        let lumped_over_theory = lumped_g0_span.0 / rt_growth_rate(ATWOOD, ROW3, Some(15));
         let lumped_over_paper = lumped_g0_span.0 / 0.098;
         let r4_over_paper = r4_lumped_span.0 / PAPER_ROW4;
         let eq_text = if eq_txt2.is_empty() { "n/a".to_string() } else { eq_txt2.clone() };
@@ -1608,7 +1591,7 @@ impl Study for Diffusion {
             g_lo = lumped_g0_span.0,
             g_hi = lumped_g0_span.1,
             lot = lumped_over_theory,
-            th3 = theory_kprime(ROW3, 15),
+            th3 = rt_growth_rate(ATWOOD, ROW3, Some(15)),
             lop = lumped_over_paper,
             gd_lo = grid_double_span.0,
             gd_hi = grid_double_span.1,
@@ -1644,13 +1627,5 @@ mod tests {
         let per = plan.t_end / plan.intervals as f64;
         assert!(((per / dt) - (per / dt).round()).abs() < 1e-9);
         assert!((dt * 32.0 / 0.35 - 1.0).abs() < 0.25);
-    }
-
-    #[test]
-    fn crossing_interpolates_in_log_eta() {
-        let s = [(0.0, 0.2), (0.1, 0.3), (1.0, 0.5)];
-        assert!((crossing(&s, 0.25) - 0.05).abs() < 1e-12);
-        assert!((crossing(&s, 0.4) - 0.1f64.sqrt()).abs() < 1e-12);
-        assert!(crossing(&s, 0.9).is_nan());
     }
 }

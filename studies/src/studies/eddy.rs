@@ -8,8 +8,9 @@
 //! of the pi-rotation symmetry, times the runs, and runs PPM on finer meshes to find the mesh on
 //! which PPM's heating and field energy reach FLIP's at 50 x 50.
 
+use crate::frames::{frame_difference, shift_rows, symmetry_error, Layout};
 use crate::study::{
-    run_case, run_cases, series_csv, write_csv, Agreement, Case, CaseSpec, Claim, Context, Report, Snapshot, Study, StudyError,
+    run_case, run_cases, series_csv, trapezoid, write_csv, Agreement, Case, CaseSpec, Claim, Context, Report, Snapshot, Study, StudyError,
 };
 use flipmhd::mesh::{Geometry, Mesh};
 use flipmhd::output::figures::{self, Axes, Colormap, MapPanel, Series, Style};
@@ -84,7 +85,7 @@ impl FrameStats {
         let fd = |a: &Case, b: &Case| {
             let t = a.settings.t_end;
             match (snap(a, t), snap(b, t), snap(a, 0.0), snap(b, 0.0)) {
-                (Some(x), Some(y), Some(x0), Some(y0)) => frame_difference(x, y, x0, y0, u),
+                (Some(x), Some(y), Some(x0), Some(y0)) => frame_difference(x, y, x0, y0, u, 0.0),
                 _ => [f64::NAN; 3],
             }
         };
@@ -128,82 +129,7 @@ fn spec(method: &str, frame: usize, n: usize, snapshots: &[f64]) -> CaseSpec {
 }
 
 // ---------------------------------------------------------------------------------------
-// Grid helpers (the eddy runs on a uniform mesh, walls in x, periodic in y).
-
-/// A uniform snapshot mesh: cells, lower corner, lengths and spacing.
-#[derive(Clone, Copy, Debug)]
-struct Layout {
-    nx: usize,
-    ny: usize,
-    lo: [f64; 2],
-    len: [f64; 2],
-    d: [f64; 2],
-}
-
-impl Layout {
-    fn of(mesh: &Mesh) -> Layout {
-        let (lo, len) = mesh.domain();
-        let (nx, ny) = (mesh.topo.nx(), mesh.topo.ny());
-        Layout { nx, ny, lo, len, d: [len[0] / nx as f64, len[1] / ny as f64] }
-    }
-
-    fn extent(&self) -> [[f64; 2]; 2] {
-        [self.lo, [self.lo[0] + self.len[0], self.lo[1] + self.len[1]]]
-    }
-
-    fn cell_centre(&self, i: usize, j: usize) -> (f64, f64) {
-        (self.lo[0] + (i as f64 + 0.5) * self.d[0], self.lo[1] + (j as f64 + 0.5) * self.d[1])
-    }
-
-    /// Wrap a y coordinate into the period.
-    fn wrap_y(&self, y: f64) -> f64 {
-        self.lo[1] + (y - self.lo[1]).rem_euclid(self.len[1])
-    }
-}
-
-/// Value of a row-major field (`cols` per row, `rows` rows periodic) in column i at the
-/// fractional row s, linear in s.
-fn sample_row(values: &[f64], cols: usize, rows: usize, i: usize, s: f64) -> f64 {
-    // Snap near-integer rows so that whole-cell shifts are exact.
-    let s = if (s - s.round()).abs() < 1e-9 { s.round() } else { s };
-    let k = s.floor();
-    let f = s - k;
-    let j0 = (k as i64).rem_euclid(rows as i64) as usize;
-    let j1 = (j0 + 1) % rows;
-    let a = values[i + cols * j0];
-    if f == 0.0 {
-        a
-    } else {
-        (1.0 - f) * a + f * values[i + cols * j1]
-    }
-}
-
-/// The field seen `s` rows further up: out(j) = values(j + s), periodic in y.
-fn shift_rows(values: &[f64], cols: usize, rows: usize, s: f64) -> Vec<f64> {
-    let mut out = vec![0.0; values.len()];
-    for j in 0..rows {
-        for i in 0..cols {
-            out[i + cols * j] = sample_row(values, cols, rows, i, j as f64 + s);
-        }
-    }
-    out
-}
-
-/// sqrt(sum |a - b|^2 / sum |a|^2) over components (uniform cells); NaN for a vanishing a.
-fn rel_diff(a: &[&[f64]], b: &[&[f64]]) -> f64 {
-    let (mut d, mut n) = (0.0, 0.0);
-    for (x, y) in a.iter().zip(b) {
-        for (p, q) in x.iter().zip(y.iter()) {
-            d += (p - q).powi(2);
-            n += p * p;
-        }
-    }
-    if n > 0.0 {
-        (d / n).sqrt()
-    } else {
-        f64::NAN
-    }
-}
+// Runs and snapshots.
 
 /// The frame velocity U of a case (the scene's `frame_velocity`).
 fn frame_velocity(case: &Case) -> f64 {
@@ -227,56 +153,6 @@ fn snapshot_times(n: usize) -> Vec<f64> {
 /// The snapshot of a case at time t (none if the run stopped before).
 fn snap(case: &Case, t: f64) -> Option<&Snapshot> {
     case.snapshot_at(t).filter(|s| (s.t - t).abs() < 1e-6 * REVOLUTION)
-}
-
-/// Rows by which the moving run is shifted back into the eddy's frame at time t.
-fn eddy_frame_rows(u: f64, t: f64, l: &Layout) -> f64 {
-    u * t / l.d[1]
-}
-
-/// Relative L2 differences between the stationary run and the moving run shifted back by U t:
-/// of the vorticity, of the in-plane B (cells), and of the field-line displacement
-/// delta A_z = A_z - A_z(0) (vertices, each with its mean removed).
-fn frame_difference(stat: &Snapshot, mov: &Snapshot, stat0: &Snapshot, mov0: &Snapshot, u: f64) -> [f64; 3] {
-    let l = Layout::of(&stat.mesh);
-    let s = eddy_frame_rows(u, mov.t, &l);
-    let w = shift_rows(&mov.vorticity, l.nx, l.ny, s);
-    let bx = shift_rows(&mov.b[0], l.nx, l.ny, s);
-    let by = shift_rows(&mov.b[1], l.nx, l.ny, s);
-    let delta = |a: &Snapshot, a0: &Snapshot| {
-        let d: Vec<f64> = a.az.iter().zip(&a0.az).map(|(p, q)| p - q).collect();
-        let mean = d.iter().sum::<f64>() / d.len().max(1) as f64;
-        d.into_iter().map(|v| v - mean).collect::<Vec<f64>>()
-    };
-    let (da_s, da_m) = (delta(stat, stat0), delta(mov, mov0));
-    let da_m = if da_m.len() == (l.nx + 1) * l.ny { shift_rows(&da_m, l.nx + 1, l.ny, s) } else { da_m };
-    [rel_diff(&[&stat.vorticity], &[&w]), rel_diff(&[&stat.b[0], &stat.b[1]], &[&bx, &by]), rel_diff(&[&da_s], &[&da_m])]
-}
-
-/// ||f - R f|| / ||f|| with R the rotation by pi about the eddy centre, carried by the frame
-/// (the same definition as the scene's symmetry metrics), over the given cell components.
-fn symmetry_error(snap: &Snapshot, u: f64, f: &[&[f64]]) -> f64 {
-    let l = Layout::of(&snap.mesh);
-    let yc = l.wrap_y(l.lo[1] + 0.5 * l.len[1] + u * snap.t);
-    let (mut d, mut n) = (0.0, 0.0);
-    for values in f {
-        for j in 0..l.ny {
-            let (_, y) = l.cell_centre(0, j);
-            // Image row of the cell centre, as a fractional cell index.
-            let s = (2.0 * yc - y - l.lo[1]) / l.d[1] - 0.5;
-            for i in 0..l.nx {
-                let v = values[i + l.nx * j];
-                let r = sample_row(values, l.nx, l.ny, l.nx - 1 - i, s);
-                d += (v - r).powi(2);
-                n += v * v;
-            }
-        }
-    }
-    if n > 0.0 {
-        (d / n).sqrt()
-    } else {
-        f64::NAN
-    }
 }
 
 /// The stream function psi at vertices, u = (dpsi/dy, -dpsi/dx) in the least-squares sense,
@@ -322,10 +198,6 @@ fn quads(mesh: &Mesh) -> Vec<[[f64; 2]; 4]> {
 
 // ---------------------------------------------------------------------------------------
 // Histories.
-
-fn trapezoid(t: &[f64], y: &[f64]) -> f64 {
-    t.windows(2).zip(y.windows(2)).map(|(a, b)| 0.5 * (a[1] - a[0]) * (b[0] + b[1])).sum()
-}
 
 /// Linear interpolation of (t, y) at x (t increasing; clamped at the ends).
 fn interp(t: &[f64], y: &[f64], x: f64) -> f64 {
@@ -475,15 +347,18 @@ fn missing_panel(l: &Layout, letter: char, t: f64) -> MapPanel {
     MapPanel { title: format!("({letter}) run stopped before t = {t:.2}"), extent: l.extent(), ..MapPanel::default() }
 }
 
-/// Field lines (contours of A_z) of a stationary and a moving snapshot.
-fn field_line_figure(
+/// Line maps of a stationary and a moving snapshot: `lines_of(frame, snapshot, layout)` gives
+/// the polylines of each panel, drawn in colour `colour` over the mesh, and written to the CSV.
+#[allow(clippy::too_many_arguments)]
+fn contour_figure(
     dir: &Path,
     stem: &str,
     title: &str,
     snaps: [Option<&Snapshot>; 2],
-    u: f64,
-    levels: &[f64],
     l: &Layout,
+    view: View,
+    colour: usize,
+    lines_of: impl Fn(usize, &Snapshot, &Layout) -> Result<Vec<Vec<(f64, f64)>>, StudyError>,
 ) -> Result<(), StudyError> {
     let mut panels = Vec::new();
     let mut lines = Vec::new();
@@ -495,13 +370,11 @@ fn field_line_figure(
             continue;
         };
         let sl = Layout::of(&s.mesh);
-        let az = s.az.clone();
-        let az = if frame == 1 { shift_rows(&az, sl.nx + 1, sl.ny, eddy_frame_rows(u, s.t, &sl)) } else { az };
-        let c = vertex_contours(&sl, &az, levels);
+        let c = lines_of(frame, s, &sl)?;
         panels.push(MapPanel {
-            title: panel_title(letter, frame, View::EddyFrame, s.t),
+            title: panel_title(letter, frame, view, s.t),
             quads: quads(&s.mesh),
-            polylines: c.iter().map(|p| (p.clone(), 0)).collect(),
+            polylines: c.iter().map(|p| (p.clone(), colour)).collect(),
             extent: sl.extent(),
             ..MapPanel::default()
         });
@@ -512,6 +385,22 @@ fn field_line_figure(
     Ok(())
 }
 
+/// Field lines (contours of A_z) of a stationary and a moving snapshot, in the eddy's frame.
+fn field_line_figure(
+    dir: &Path,
+    stem: &str,
+    title: &str,
+    snaps: [Option<&Snapshot>; 2],
+    u: f64,
+    levels: &[f64],
+    l: &Layout,
+) -> Result<(), StudyError> {
+    contour_figure(dir, stem, title, snaps, l, View::EddyFrame, 0, |frame, s, sl| {
+        let az = if frame == 1 { shift_rows(&s.az, sl.nx + 1, sl.ny, sl.frame_rows(u, s.t)) } else { s.az.clone() };
+        Ok(vertex_contours(sl, &az, levels))
+    })
+}
+
 /// Vorticity (cells coloured, contour lines over them) of a stationary and a moving snapshot.
 fn vorticity_figure(dir: &Path, stem: &str, title: &str, snaps: [Option<&Snapshot>; 2], u: f64, l: &Layout) -> Result<(), StudyError> {
     let fields: Vec<Option<(Layout, Vec<f64>, f64)>> = snaps
@@ -520,7 +409,7 @@ fn vorticity_figure(dir: &Path, stem: &str, title: &str, snaps: [Option<&Snapsho
         .map(|(frame, s)| {
             s.map(|s| {
                 let sl = Layout::of(&s.mesh);
-                let w = if frame == 1 { shift_rows(&s.vorticity, sl.nx, sl.ny, eddy_frame_rows(u, s.t, &sl)) } else { s.vorticity.clone() };
+                let w = if frame == 1 { shift_rows(&s.vorticity, sl.nx, sl.ny, sl.frame_rows(u, s.t)) } else { s.vorticity.clone() };
                 (sl, w, s.t)
             })
         })
@@ -604,31 +493,11 @@ fn particle_figure(dir: &Path, stem: &str, title: &str, snaps: [Option<&Snapshot
 
 /// Streamlines (contours of psi) as computed in each frame.
 fn streamline_figure(dir: &Path, stem: &str, title: &str, snaps: [Option<&Snapshot>; 2], l: &Layout) -> Result<(), StudyError> {
-    let mut panels = Vec::new();
-    let mut lines = Vec::new();
-    for (frame, s) in snaps.iter().enumerate() {
-        let letter = if frame == 0 { 'a' } else { 'b' };
-        let Some(s) = s else {
-            panels.push(missing_panel(l, letter, 0.0));
-            lines.push(Vec::new());
-            continue;
-        };
-        let sl = Layout::of(&s.mesh);
+    contour_figure(dir, stem, title, snaps, l, View::Computed, 2, |_, s, sl| {
         let psi = stream_function(s)?;
         let (lo, hi) = psi.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| (a.min(v), b.max(v)));
-        let c = vertex_contours(&sl, &psi, &figures::levels(lo, hi, 20));
-        panels.push(MapPanel {
-            title: panel_title(letter, frame, View::Computed, s.t),
-            quads: quads(&s.mesh),
-            polylines: c.iter().map(|p| (p.clone(), 2)).collect(),
-            extent: sl.extent(),
-            ..MapPanel::default()
-        });
-        lines.push(c);
-    }
-    figures::map_figure(&dir.join(stem), title, &panels)?;
-    write_csv(&dir.join(format!("{stem}.csv")), &["panel", "line", "x", "y"], &polyline_rows(&[&lines[0], &lines[1]]))?;
-    Ok(())
+        Ok(vertex_contours(sl, &psi, &figures::levels(lo, hi, 20)))
+    })
 }
 
 /// A heating-history plot and its CSV.
@@ -855,7 +724,7 @@ impl Study for Eddy {
             let mut row = vec![t];
             for (k, (a, b)) in [(flip_s, flip_m), (ppm_s, ppm_m)].iter().enumerate() {
                 let d = match (snap(a, t), snap(b, t), snap(a, 0.0), snap(b, 0.0)) {
-                    (Some(x), Some(y), Some(x0), Some(y0)) => frame_difference(x, y, x0, y0, u),
+                    (Some(x), Some(y), Some(x0), Some(y0)) => frame_difference(x, y, x0, y0, u, 0.0),
                     _ => [f64::NAN; 3],
                 };
                 row.extend(d);
@@ -1467,7 +1336,7 @@ impl Study for Eddy {
             ppm_over_flip_s,
             ppm_over_flip_m,
             if times.iter().all(|t| {
-                let rows = eddy_frame_rows(u, *t, &l);
+                let rows = l.frame_rows(u, *t);
                 (rows - rows.round()).abs() < 1e-9
             }) {
                 "a whole number of cells, so no interpolation"

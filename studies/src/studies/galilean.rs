@@ -14,8 +14,10 @@
 //! (sqrt 5 at 26.57 degrees), again at one fixed step: the fraction of magnetic energy kept
 //! and the L1 error of A_z against the translated initial loop at a fixed time.
 
-use crate::study::{object, run_cases, write_csv, Agreement, Case, CaseSpec, Claim, Context, Report, Snapshot, Study, StudyError};
-use flipmhd::mesh::Mesh;
+use crate::frames::{frame_difference, symmetry_error};
+use crate::study::{
+    object, run_cases, trapezoid, write_csv, Agreement, Case, CaseSpec, Claim, Context, Report, Snapshot, Study, StudyError,
+};
 use flipmhd::output::figures::{line_plot, Axes, Series, Style};
 use serde_json::{json, Value};
 use std::f64::consts::PI;
@@ -123,123 +125,7 @@ fn loop_spec(plan: &Plan, method: &str, m: f64) -> CaseSpec {
 }
 
 // ---------------------------------------------------------------------------------------
-// Grid helpers (uniform eddy mesh, walls in x, periodic in y), as in the `eddy` study.
-
-#[derive(Clone, Copy, Debug)]
-struct Layout {
-    nx: usize,
-    ny: usize,
-    lo: [f64; 2],
-    len: [f64; 2],
-    d: [f64; 2],
-}
-
-impl Layout {
-    fn of(mesh: &Mesh) -> Layout {
-        let (lo, len) = mesh.domain();
-        let (nx, ny) = (mesh.topo.nx(), mesh.topo.ny());
-        Layout { nx, ny, lo, len, d: [len[0] / nx as f64, len[1] / ny as f64] }
-    }
-
-    fn wrap_y(&self, y: f64) -> f64 {
-        self.lo[1] + (y - self.lo[1]).rem_euclid(self.len[1])
-    }
-}
-
-/// Value of a row-major field (`cols` per row, `rows` rows periodic) in column i at the
-/// fractional row s, linear in s (near-integer rows snapped).
-fn sample_row(values: &[f64], cols: usize, rows: usize, i: usize, s: f64) -> f64 {
-    let s = if (s - s.round()).abs() < 1e-9 { s.round() } else { s };
-    let k = s.floor();
-    let f = s - k;
-    let j0 = (k as i64).rem_euclid(rows as i64) as usize;
-    let j1 = (j0 + 1) % rows;
-    let a = values[i + cols * j0];
-    if f == 0.0 {
-        a
-    } else {
-        (1.0 - f) * a + f * values[i + cols * j1]
-    }
-}
-
-/// The field seen `s` rows further up: out(j) = values(j + s), periodic in y.
-fn shift_rows(values: &[f64], cols: usize, rows: usize, s: f64) -> Vec<f64> {
-    let mut out = vec![0.0; values.len()];
-    for j in 0..rows {
-        for i in 0..cols {
-            out[i + cols * j] = sample_row(values, cols, rows, i, j as f64 + s);
-        }
-    }
-    out
-}
-
-/// sqrt(sum |a - b|^2 / sum |a|^2) over components; NaN for a vanishing a.
-fn rel_diff(a: &[&[f64]], b: &[&[f64]]) -> f64 {
-    let (mut d, mut n) = (0.0, 0.0);
-    for (x, y) in a.iter().zip(b) {
-        for (p, q) in x.iter().zip(y.iter()) {
-            d += (p - q).powi(2);
-            n += p * p;
-        }
-    }
-    if n > 0.0 {
-        (d / n).sqrt()
-    } else {
-        f64::NAN
-    }
-}
-
-/// Frame difference of a moving run against the stationary one at the same time: vorticity,
-/// in-plane B (cells), delta A_z (vertices, mean removed), the moving run shifted back by U t.
-/// The reference run `stat` (frame velocity `u_ref`, 0 for the stationary run) is shifted back
-/// into the eddy's frame too.
-fn frame_difference(stat: &Snapshot, mov: &Snapshot, stat0: &Snapshot, mov0: &Snapshot, u: f64, u_ref: f64) -> [f64; 3] {
-    let l = Layout::of(&stat.mesh);
-    let (s, s_ref) = (u * mov.t / l.d[1], u_ref * stat.t / l.d[1]);
-    let back = |v: &[f64], cols: usize, s: f64| if s == 0.0 { v.to_vec() } else { shift_rows(v, cols, l.ny, s) };
-    let w = back(&mov.vorticity, l.nx, s);
-    let bx = back(&mov.b[0], l.nx, s);
-    let by = back(&mov.b[1], l.nx, s);
-    let (w_r, bx_r, by_r) = (back(&stat.vorticity, l.nx, s_ref), back(&stat.b[0], l.nx, s_ref), back(&stat.b[1], l.nx, s_ref));
-    let delta = |a: &Snapshot, a0: &Snapshot| {
-        let d: Vec<f64> = a.az.iter().zip(&a0.az).map(|(p, q)| p - q).collect();
-        let mean = d.iter().sum::<f64>() / d.len().max(1) as f64;
-        d.into_iter().map(|v| v - mean).collect::<Vec<f64>>()
-    };
-    let (da_s, da_m) = (delta(stat, stat0), delta(mov, mov0));
-    let vertex_rows = da_m.len() == (l.nx + 1) * l.ny;
-    let da_m = if vertex_rows { back(&da_m, l.nx + 1, s) } else { da_m };
-    let da_s = if vertex_rows { back(&da_s, l.nx + 1, s_ref) } else { da_s };
-    [rel_diff(&[&w_r], &[&w]), rel_diff(&[&bx_r, &by_r], &[&bx, &by]), rel_diff(&[&da_s], &[&da_m])]
-}
-
-/// ||f - R f|| / ||f|| with R the rotation by pi about the eddy centre carried by the frame.
-fn symmetry_error(snap: &Snapshot, u: f64, f: &[&[f64]]) -> f64 {
-    let l = Layout::of(&snap.mesh);
-    let yc = l.wrap_y(l.lo[1] + 0.5 * l.len[1] + u * snap.t);
-    let (mut d, mut n) = (0.0, 0.0);
-    for values in f {
-        for j in 0..l.ny {
-            let y = l.lo[1] + (j as f64 + 0.5) * l.d[1];
-            let s = (2.0 * yc - y - l.lo[1]) / l.d[1] - 0.5;
-            for i in 0..l.nx {
-                let v = values[i + l.nx * j];
-                let r = sample_row(values, l.nx, l.ny, l.nx - 1 - i, s);
-                d += (v - r).powi(2);
-                n += v * v;
-            }
-        }
-    }
-    if n > 0.0 {
-        (d / n).sqrt()
-    } else {
-        f64::NAN
-    }
-}
-
-fn trapezoid(t: &[f64], y: &[f64]) -> f64 {
-    t.windows(2).zip(y.windows(2)).map(|(a, b)| 0.5 * (a[1] - a[0]) * (b[0] + b[1])).sum()
-}
+// Histories and snapshots.
 
 fn snap(case: &Case, t: f64) -> Option<&Snapshot> {
     case.snapshot_at(t).filter(|s| (s.t - t).abs() < 1e-6 * REVOLUTION)
@@ -917,14 +803,5 @@ mod tests {
             let m = plan.t_end / plan.eddy_dt();
             assert!((m - 2.0 * (m / 2.0).round()).abs() < 1e-9);
         }
-    }
-
-    #[test]
-    fn shifting_by_whole_rows_is_exact() {
-        let v: Vec<f64> = (0..12).map(|k| k as f64).collect();
-        let s = shift_rows(&v, 3, 4, 1.0);
-        assert_eq!(s[0], 3.0);
-        assert_eq!(s[9], 0.0);
-        assert!((rel_diff(&[&v], &[&shift_rows(&s, 3, 4, -1.0)])).abs() < 1e-15);
     }
 }

@@ -12,9 +12,11 @@
 //! eta that doubles the growth rate of the 0.60 case, as magnetic Reynolds numbers.
 
 use crate::study::{
-    log_slope, object, run_cases, series_csv, write_csv, Agreement, Case, CaseSpec, Claim, Context, Report, Snapshot, Study, StudyError,
+    log_crossing, log_slope, object, run_cases, series_csv, write_csv, Agreement, Case, CaseSpec, Claim, Context, Report, Snapshot, Study,
+    StudyError,
 };
 use flipmhd::output::figures::{contour_lines, levels, line_plot, map_figure, Axes, Colormap, MapPanel, Series, Style};
+use flipmhd::scene::generators::rt_growth_rate;
 use serde_json::{json, Value};
 use std::f64::consts::PI;
 
@@ -161,12 +163,8 @@ impl Study for RtStudy {
 
         // ---- Table I.
         let ny0 = 15usize;
-        let theory_k = |f: f64| (ATWOOD - f).max(0.0).sqrt();
-        let theory_kp = |f: f64, ny: usize| {
-            let x = PI / ny as f64; // k dy / 2 with k dy = 2 pi / ny
-            let r = x.sin() / x;
-            (ATWOOD - f * r * r).max(0.0).sqrt()
-        };
+        let theory_k = |f: f64| rt_growth_rate(ATWOOD, f, None);
+        let theory_kp = |f: f64, ny: usize| rt_growth_rate(ATWOOD, f, Some(ny));
         let table_fit = |label: &str, r: usize| fit(get(label), r < 2);
         let mut table_rows = Vec::new();
         let mut table_json = Vec::new();
@@ -298,9 +296,9 @@ impl Study for RtStudy {
         scan_ppm.extend(etas.iter().map(|&e| (e, rate_at(&format!("eta_ppm_{e}")))));
         let mut scan_exact = if quick { vec![] } else { vec![(0.0, g("exact", 2))] };
         scan_exact.extend(etas_exact.iter().map(|&e| (e, rate_at(&format!("eta_exact_{e}")))));
-        let eta_double = crossing(&scan_flip, 2.0 * g0);
-        let eta_equiv_exact = crossing(&scan_exact, g0);
-        let eta_equiv_ppm = crossing(&scan_ppm, g0);
+        let eta_double = log_crossing(&scan_flip, 2.0 * g0);
+        let eta_equiv_exact = log_crossing(&scan_exact, g0);
+        let eta_equiv_ppm = log_crossing(&scan_ppm, g0);
         let lambda = 2.0 * PI; // wavelength = Ly with k = 1
         let dy = lambda / ny0 as f64;
         let alfven = ROWS[2].sqrt(); // A = sqrt(0.6) sqrt(g/k)
@@ -819,21 +817,6 @@ fn fits_of_kinetic(conv: &[Value], field: f64, method: &str, nx: usize) -> f64 {
         .unwrap_or(f64::NAN)
 }
 
-/// Where a sampled rate(eta) first reaches `target`, interpolated linearly in log eta (linearly
-/// in eta from eta = 0); NaN if never bracketed.
-fn crossing(scan: &[(f64, f64)], target: f64) -> f64 {
-    let mut s: Vec<(f64, f64)> = scan.iter().copied().filter(|p| p.1.is_finite()).collect();
-    s.sort_by(|a, b| a.0.total_cmp(&b.0));
-    for w in s.windows(2) {
-        let ((e0, g0), (e1, g1)) = (w[0], w[1]);
-        if (g0 - target) * (g1 - target) <= 0.0 && g0 != g1 {
-            let f = (target - g0) / (g1 - g0);
-            return if e0 > 0.0 { (e0.ln() + f * (e1.ln() - e0.ln())).exp() } else { e0 + f * (e1 - e0) };
-        }
-    }
-    f64::NAN
-}
-
 /// A map panel of a snapshot's mesh in plot coordinates (y across, x up).
 fn panel_base(s: &Snapshot) -> MapPanel {
     let m = &s.mesh;
@@ -963,17 +946,4 @@ fn cells_csv(path: &std::path::Path, s: &Snapshot) -> std::io::Result<()> {
         })
         .collect();
     write_csv(path, &["x0", "y0", "x1", "y1", "x2", "y2", "x3", "y3", "rho"], &rows)
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn crossing_interpolates_in_log_eta() {
-        let s = [(0.0, 0.2), (0.1, 0.3), (1.0, 0.5)];
-        assert!((crossing(&s, 0.25) - 0.05).abs() < 1e-12);
-        assert!((crossing(&s, 0.4) - 0.1f64.sqrt()).abs() < 1e-12);
-        assert!(crossing(&s, 0.9).is_nan());
-    }
 }

@@ -21,6 +21,7 @@
 use crate::study::{log_slope, object, run_case, Case, CaseSpec, Context, Report, Study, StudyError};
 use flipmhd::output::atomic::write_atomic;
 use flipmhd::output::figures::{line_plot, Axes, Series, Style};
+use flipmhd::scene::generators::rt_growth_rate;
 use serde_json::{json, Map, Value};
 use std::path::Path;
 use std::time::Instant;
@@ -368,17 +369,6 @@ fn rt_growth(case: &Case) -> (f64, f64, f64) {
     (0.5 * log_slope(&pts, t0, t1), t0, t1)
 }
 
-fn rt_theory() -> f64 {
-    (RT_ATWOOD - RT_FIELD).sqrt()
-}
-
-/// Chandrasekhar's rate with the discrete wavenumber k' = sin(k dy/2)/(dy/2) in the magnetic term.
-fn rt_theory_kprime(ny: usize) -> f64 {
-    let x = std::f64::consts::PI / ny as f64;
-    let r = x.sin() / x;
-    (RT_ATWOOD - RT_FIELD * r * r).sqrt()
-}
-
 /// Named numbers of a run.
 type Numbers = Vec<(&'static str, f64)>;
 
@@ -410,8 +400,8 @@ fn measure(problem: Problem, case: &Case) -> (Numbers, Numbers) {
         }
         Problem::Rt => {
             let (g, t0, t1) = rt_growth(case);
-            let th = rt_theory();
-            let thp = rt_theory_kprime(case.settings.ny);
+            let th = rt_growth_rate(RT_ATWOOD, RT_FIELD, None);
+            let thp = rt_growth_rate(RT_ATWOOD, RT_FIELD, Some(case.settings.ny));
             (
                 vec![("rt_growth", ((g - th) / th).abs())],
                 vec![
@@ -1038,7 +1028,7 @@ impl Study for WorkPrecision {
                     "repeat_below_s": REPEAT_BELOW_S, "max_repeats": MAX_REPEATS,
                     "rt_field": RT_FIELD, "rt_amplitude": RT_AMPLITUDE, "rt_fit_window": [RT_FIT.0, RT_FIT.1],
                     "rt_linear_limit": RT_LINEAR_LIMIT, "rt_t_end": RT_T_END, "rt_dt_at_30": RT_DT_30,
-                    "rt_theory_k": rt_theory(), "contact_nx": CONTACT_NX, "contact_t_end": CONTACT_T_END, "alfven_ny": ALFVEN_NY,
+                    "rt_theory_k": rt_growth_rate(RT_ATWOOD, RT_FIELD, None), "contact_nx": CONTACT_NX, "contact_t_end": CONTACT_T_END, "alfven_ny": ALFVEN_NY,
                 }),
             ),
         ]);
@@ -1122,9 +1112,9 @@ fn problem_intro(problem: Problem) -> String {
              velocity amplitude {RT_AMPLITUDE:e}, meshes nx x nx/2 (30 x 15 is the paper's), t_end = {RT_T_END}. Theory: gamma / \
              sqrt(kg) = sqrt(0.6 - {RT_FIELD}) = {:.4}; with the discrete k' in the magnetic term it is {:.4} at ny = 15, {:.4} \
              at ny = 60 (both errors are in `runs.csv`; the difference is below 0.3%).\n\n",
-            rt_theory(),
-            rt_theory_kprime(15),
-            rt_theory_kprime(60)
+            rt_growth_rate(RT_ATWOOD, RT_FIELD, None),
+            rt_growth_rate(RT_ATWOOD, RT_FIELD, Some(15)),
+            rt_growth_rate(RT_ATWOOD, RT_FIELD, Some(60))
         ),
     }
 }
@@ -1256,7 +1246,12 @@ fn problem_notes(problem: Problem, runs: &[Run]) -> String {
                     format!("n = {}: gamma {:.4}, window [{}, {:.2}]", r.n, e("growth_rate"), e("fit_t0"), e("fit_t1"))
                 })
                 .collect();
-            s.push_str(&format!("Fitted rates (theory {:.4}): FLIP {}; PPM {}.\n\n", rt_theory(), w.join("; "), p.join("; ")));
+            s.push_str(&format!(
+                "Fitted rates (theory {:.4}): FLIP {}; PPM {}.\n\n",
+                rt_growth_rate(RT_ATWOOD, RT_FIELD, None),
+                w.join("; "),
+                p.join("; ")
+            ));
         }
     }
     s
