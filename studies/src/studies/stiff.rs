@@ -8,10 +8,13 @@
 //! solutions with the bulk artificial viscosity.
 
 use crate::study::{object, run_cases, write_csv, Case, CaseSpec, Context, Report, Study, StudyError};
-use flipmhd::output::figures::{line_plot, map_figure, Axes, Colormap, MapPanel, Series, Style};
+use flipmhd::output::figures::{line_plot, Axes, Series, Style};
 use serde_json::{json, Value};
 
 pub struct StiffStudy;
+
+/// Energy drifts below this are drawn at it (round-off; the log axis needs a floor).
+const ERROR_FLOOR: f64 = 1e-16;
 
 /// One stiff case: a label, a family, the value of its stiffness parameter, and the scene.
 struct Stiff {
@@ -211,26 +214,41 @@ impl Study for StiffStudy {
         }
         write_csv(&out.join("stability_map.csv"), &header, &csv_rows)?;
 
-        // The map: one cell per (case, method), coloured by log10 of the energy error, grey where
-        // the run stopped.
-        let quads: Vec<[[f64; 2]; 4]> = (0..results.len())
-            .map(|k| {
-                let (i, j) = ((k / methods.len()) as f64, (methods.len() - 1 - k % methods.len()) as f64);
-                [[i, j], [i + 1.0, j], [i + 1.0, j + 1.0], [i, j + 1.0]]
-            })
-            .collect();
-        let values: Vec<f64> =
-            results.iter().map(|c| if c.stopped.is_some() { f64::NAN } else { num(c, "energy_rel").max(1e-16).log10() }).collect();
-        let panel = MapPanel {
-            title: "log10 energy error (grey: stopped); columns: cases in table order; rows: FLIP (top), PPM".into(),
-            quads,
-            values: Some(values),
-            colormap: Colormap::Sequential,
-            draw_mesh: true,
-            extent: [[0.0, 0.0], [stiff.len() as f64, methods.len() as f64]],
-            ..MapPanel::default()
-        };
-        map_figure(&out.join("stability_map"), "Stability map", &[panel])?;
+        // The map: the energy error of each (case, method) against the case number, stopped runs
+        // drawn on a line above the plot's data.
+        let err = |c: &Case| num(c, "energy_rel").max(ERROR_FLOOR);
+        let top = results.iter().filter(|c| c.stopped.is_none()).map(err).fold(ERROR_FLOOR, f64::max) * 1e3;
+        let mut map_series = Vec::new();
+        for (mi, m) in methods.iter().enumerate() {
+            let run = |k: usize| &results[k * methods.len() + mi];
+            let done = (0..stiff.len()).filter(|&k| run(k).stopped.is_none()).map(|k| ((k + 1) as f64, err(run(k)))).collect();
+            let stopped = (0..stiff.len()).filter(|&k| run(k).stopped.is_some()).map(|k| ((k + 1) as f64, top)).collect();
+            map_series.push(Series::new(format!("{m}: completed (energy error)"), done, Style::Points).with_color(mi));
+            map_series.push(Series::new(format!("{m}: stopped (drawn at {top:.0e})"), stopped, Style::Points).with_color(mi + 3));
+        }
+        // Case numbers of each family, in table order: (first, last, family).
+        let mut groups: Vec<(usize, usize, &str)> = Vec::new();
+        for (k, c) in stiff.iter().enumerate() {
+            match groups.last_mut() {
+                Some(g) if g.2 == c.family => g.1 = k + 1,
+                _ => groups.push((k + 1, k + 1, c.family)),
+            }
+        }
+        let families: Vec<String> =
+            groups.iter().map(|&(a, b, f)| if a == b { format!("{a} {f}") } else { format!("{a}-{b} {f}") }).collect();
+        line_plot(
+            &out.join("stability_map"),
+            &Axes {
+                title: "Stability map: relative energy drift of each case".into(),
+                x_label: format!("case: {}", families.join("; ")),
+                y_label: "largest relative energy drift".into(),
+                log_y: true,
+                x_range: Some((0.5, stiff.len() as f64 + 0.5)),
+                y_range: Some((ERROR_FLOOR * 0.5, top * 10.0)),
+                ..Axes::default()
+            },
+            &map_series,
+        )?;
 
         // Cost of stiffness: time steps against the stiffness parameter, per family.
         let mut series = Vec::new();
