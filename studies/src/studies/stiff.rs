@@ -221,8 +221,10 @@ impl Study for StiffStudy {
         let mut map_series = Vec::new();
         for (mi, m) in methods.iter().enumerate() {
             let run = |k: usize| &results[k * methods.len() + mi];
-            let done = (0..stiff.len()).filter(|&k| run(k).stopped.is_none()).map(|k| ((k + 1) as f64, err(run(k)))).collect();
-            let stopped = (0..stiff.len()).filter(|&k| run(k).stopped.is_some()).map(|k| ((k + 1) as f64, top)).collect();
+            // Each method a little to its own side of the case number, so that none hides another.
+            let x = |k: usize| (k + 1) as f64 + 0.15 * (2.0 * mi as f64 - 1.0);
+            let done = (0..stiff.len()).filter(|&k| run(k).stopped.is_none()).map(|k| (x(k), err(run(k)))).collect();
+            let stopped = (0..stiff.len()).filter(|&k| run(k).stopped.is_some()).map(|k| (x(k), top)).collect();
             map_series.push(Series::new(format!("{m}: completed (energy error)"), done, Style::Points).with_color(mi));
             map_series.push(Series::new(format!("{m}: stopped (drawn at {top:.0e})"), stopped, Style::Points).with_color(mi + 3));
         }
@@ -240,7 +242,7 @@ impl Study for StiffStudy {
             &out.join("stability_map"),
             &Axes {
                 title: "Stability map: relative energy drift of each case".into(),
-                x_label: format!("case: {}", families.join("; ")),
+                x_label: "case (table order; FLIP left, PPM right of each number)".into(),
                 y_label: "largest relative energy drift".into(),
                 log_y: true,
                 x_range: Some((0.5, stiff.len() as f64 + 0.5)),
@@ -273,6 +275,8 @@ impl Study for StiffStudy {
                 y_label: "dt_min".into(),
                 log_x: true,
                 log_y: true,
+                // Headroom above the data for the legend.
+                y_range: Some((1e-4, 30.0)),
                 ..Axes::default()
             },
             &series,
@@ -286,9 +290,12 @@ impl Study for StiffStudy {
              max|B|/h. Negative-I particles: the most particles at one time whose internal energy the Eq. 36 correction (or the \
              convected magnetic energy) drove negative (FLIP only).\n\n{completed} of {} runs completed.\n\n{table}\n\
              ![Stability map](stability_map.png) ![dt against stiffness](dt_against_stiffness.png)\n\n\
+             Cases in the stability map: {families}. The low-Mach eddy keeps A/a = 1e-3, so its Alfven speed grows with a: at \
+             a/u = 1e4 it is 10 u, and the explicit tension limit, not the sound speed, sets the smaller dt.\n\n\
              Data: `stability_map.csv` (status 1 = completed), `summary.json`.\n",
             results.len(),
             n = if ctx.quick { 24 } else { 32 },
+            families = families.join("; "),
         );
         let summary = object(vec![("runs", Value::Array(rows_json)), ("completed", json!(completed))]);
         Ok(Report { markdown, summary, claims: Vec::new() })
