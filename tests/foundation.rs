@@ -189,6 +189,21 @@ fn hydrostatic_balance_holds_with_the_implicit_pressure() {
 }
 
 #[test]
+fn hydrostatic_balance_holds_with_the_interface_inside_a_cell_row() {
+    // An odd number of cells puts a row of particles on the interface; rounding of their
+    // positions must not make the row non-uniform in y (no balance would exist).
+    for nx in ["mesh.nx=29", "mesh.nx=33"] {
+        let mut sim = simulation(
+            &scene_file("rt.toml"),
+            &["scene.params.field=0.0", "scene.params.amplitude=0.0", "method.dt=0.05", "scene.t_end=2.0", nx, "output.snapshots=[]"],
+        );
+        run(&mut sim);
+        let umax = ["particle_ux", "particle_uy"].iter().flat_map(|n| snapshot(&sim, n)).fold(0.0f64, |a, v| a.max(v.abs()));
+        assert!(umax < 1e-5, "{nx}: max |u| = {umax:e}");
+    }
+}
+
+#[test]
 fn hydrostatic_balance_blows_up_explicit_at_the_same_step() {
     let mut sim = hydrostatic("method.theta=0.0");
     let err = sim.run(&mut |_, _| {}).expect_err("the explicit scheme at acoustic Courant ~ 80 must fail");

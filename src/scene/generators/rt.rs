@@ -124,7 +124,13 @@ impl Generator for RayleighTaylor {
 
 impl InitialCondition for RtScene {
     fn density(&self, x: [f64; 2]) -> f64 {
-        if x[0] < self.x_interface {
+        let d = x[0] - self.x_interface;
+        // A sample on the interface (an odd number of cells puts a row of particles there) gets
+        // the mean density, whatever the rounding of its position: the row stays uniform in y,
+        // as the discrete hydrostatic balance needs.
+        if d.abs() <= 1e-9 * self.x_interface.abs().max(1.0) {
+            0.5 * (self.p.rho_light + self.p.rho_heavy)
+        } else if d < 0.0 {
             self.p.rho_light
         } else {
             self.p.rho_heavy
