@@ -35,6 +35,13 @@ fn diffusion_quick_measures_grid_rm_and_the_double_interpolation() {
     assert!(num(&row4["lumped"]) > 0.1, "lumped {}", row4["lumped"]);
     assert!(num(&row4["exact"]) < 0.025, "exact {}", row4["exact"]);
     assert!(num(&row4["series"]) < num(&row4["lumped"]));
+    // The paper's doubling procedure on the exact inverse's own rate: at least ten times the
+    // lumped inverse's grid Rm at the same C (the target), and a bracketed value.
+    for d in s["exact_doubling_grid_rm"].as_array().expect("exact doubling") {
+        assert_eq!(d["lower_bound"], serde_json::json!(false), "{d}");
+        assert!(num(&d["over_lumped"]) >= 10.0, "exact / lumped doubling grid Rm {d}");
+    }
+    assert!(!s["exact_doubling_grid_rm"].as_array().expect("exact doubling").is_empty());
     assert!(out.join("grid_rm_vs_c_n32.png").exists() && out.join("rt_grid_rm_vs_c.csv").exists());
     let _ = std::fs::remove_dir_all(&out);
 }

@@ -120,7 +120,7 @@ impl Plan {
                 rt_probe: vec![],
                 rt_ppm: vec![0.3],
                 rt_eta_lumped: vec![0.0, 0.1, 0.2, 0.4],
-                rt_eta_exact: vec![0.0, 0.01, 0.02],
+                rt_eta_exact: vec![0.0, 1e-4, 1e-3, 0.01, 0.02],
                 rt_eta_ppm: vec![0.0, 0.01, 0.03],
                 row4_lumped: vec![0.3, 1.0],
                 row4_series: vec![0.3],
@@ -144,7 +144,7 @@ impl Plan {
                 rt_probe: vec![("exact", 0.5), ("ppm", 0.5), ("ppm", 1.0)],
                 rt_ppm: vec![0.1, 0.3],
                 rt_eta_lumped: vec![0.0, 0.03, 0.1, 0.2, 0.4],
-                rt_eta_exact: vec![0.0, 0.005, 0.01, 0.02, 0.04],
+                rt_eta_exact: vec![0.0, 1e-4, 3e-4, 1e-3, 0.005, 0.01, 0.02, 0.04],
                 rt_eta_ppm: vec![0.0, 0.003, 0.01, 0.03],
                 row4_lumped: vec![0.1, 0.2, 0.3, 0.5, 0.7, 1.0],
                 row4_series: vec![0.1, 0.3, 1.0],
@@ -414,6 +414,33 @@ fn g3(x: f64) -> String {
 
 fn key(x: f64) -> i64 {
     (x * 1e6).round() as i64
+}
+
+/// The paper's doubling procedure on the exact inverse's own row-3 rate, at one C.
+struct ExactDoubling {
+    c: f64,
+    gamma0: f64,
+    grid_rm: f64,
+    /// Over the lumped inverse's doubling grid Rm at the same C.
+    over_lumped: f64,
+    /// The first eta > 0 of the scan already doubles the rate: grid_rm is a lower bound.
+    lower_bound: bool,
+    /// Grid Rm of the two scan runs whose rates bracket the doubled rate.
+    grid_rm_bracket: [f64; 2],
+}
+
+impl ExactDoubling {
+    fn text(&self) -> String {
+        let (c, g, rm, ratio) = (self.c, self.gamma0, self.grid_rm, self.over_lumped);
+        if self.lower_bound {
+            format!(">= {rm:.0} at C = {c} (its rate at eta = 0: {g:.3}; >= {ratio:.0}x the lumped inverse's doubling grid Rm)")
+        } else {
+            format!(
+                "{rm:.0} at C = {c} (its rate at eta = 0: {g:.3}; the bracketing runs give grid Rm {:.0} to {:.0}; {ratio:.0}x the lumped inverse's doubling grid Rm)",
+                self.grid_rm_bracket[0], self.grid_rm_bracket[1]
+            )
+        }
+    }
 }
 
 impl Study for Diffusion {
@@ -1022,6 +1049,7 @@ impl Study for Diffusion {
             let mut double_pts = Vec::new();
             let mut equiv_pts = Vec::new();
             let mut ppm_pts = Vec::new();
+            let (mut exact_pts, mut exact_bounds) = (Vec::new(), false);
             for &(n2, c) in plan.rt_lumped.iter().filter(|p| p.0 == nx) {
                 let scan: Vec<(f64, f64)> =
                     plan.rt_eta_lumped.iter().filter_map(|&e| rt_find("lumped", ROW3, n2, c, e).map(|f| (e, f.gamma))).collect();
@@ -1035,6 +1063,18 @@ impl Study for Diffusion {
                 let gp0 = rt_find("ppm", ROW3, n2, c, 0.0).map_or(f64::NAN, |f| f.gamma);
                 let eta_double_ppm = if ppm_scan.is_empty() { f64::NAN } else { log_crossing(&ppm_scan, 2.0 * gp0) };
                 let ge0 = rt_find("exact", ROW3, n2, c, 0.0).map_or(f64::NAN, |f| f.gamma);
+                // The same doubling procedure on the exact inverse's own rate. Where its first
+                // eta > 0 already more than doubles it, that eta is only an upper bound.
+                let exact_bound = exact_scan.get(1).is_some_and(|p| p.1 >= 2.0 * ge0);
+                let exact_bracket = exact_scan
+                    .windows(2)
+                    .find(|w| (w[0].1 - 2.0 * ge0) * (w[1].1 - 2.0 * ge0) <= 0.0)
+                    .map_or([f64::NAN; 2], |w| [w[0].0, w[1].0]);
+                let eta_double_exact = match exact_scan.get(1) {
+                    Some(p) if exact_bound => p.0,
+                    _ if exact_scan.is_empty() => f64::NAN,
+                    _ => log_crossing(&exact_scan, 2.0 * ge0),
+                };
                 let grid = |e: f64| alfven3 * dy / e;
                 let rm = |e: f64| alfven3 * lambda / e;
                 double_pts.push((c, grid(eta_double)));
@@ -1043,6 +1083,10 @@ impl Study for Diffusion {
                 }
                 if eta_double_ppm.is_finite() {
                     ppm_pts.push((c, grid(eta_double_ppm)));
+                }
+                if eta_double_exact.is_finite() {
+                    exact_pts.push((c, grid(eta_double_exact)));
+                    exact_bounds |= exact_bound;
                 }
                 rt_rm_rows.push(vec![
                     nx as f64,
@@ -1058,12 +1102,16 @@ impl Study for Diffusion {
                     gp0,
                     eta_double_ppm,
                     grid(eta_double_ppm),
+                    eta_double_exact,
+                    grid(eta_double_exact),
                     16.0 * c,
                 ]);
                 rt_rm_json.push(json!({"nx": nx, "ny": nx / 2, "C": c, "lumped_gamma_eta0": g0, "eta_double": eta_double,
                     "rm_double": rm(eta_double), "grid_rm_double": grid(eta_double), "exact_gamma_eta0": ge0,
                     "eta_equivalent_exact": eta_equiv, "rm_equivalent_exact": rm(eta_equiv), "grid_rm_equivalent_exact": grid(eta_equiv),
                     "ppm_gamma_eta0": gp0, "ppm_eta_double": eta_double_ppm, "ppm_grid_rm_double": grid(eta_double_ppm),
+                    "exact_eta_double": eta_double_exact, "exact_grid_rm_double": grid(eta_double_exact),
+                    "exact_grid_rm_double_is_lower_bound": exact_bound, "exact_eta_double_bracket": exact_bracket, "exact_over_lumped_grid_rm_double": grid(eta_double_exact) / grid(eta_double),
                     "scan_lumped": scan, "scan_exact": exact_scan, "scan_ppm": ppm_scan, "eq29_16C": 16.0 * c}));
             }
             let style = if mi == 0 { Style::LinePoints } else { Style::Dashed };
@@ -1074,6 +1122,10 @@ impl Study for Diffusion {
             }
             if !ppm_pts.is_empty() {
                 rt_series.push(Series::new(format!("PPM: eta doubling its rate, {mesh}"), ppm_pts, style).with_color(1));
+            }
+            if !exact_pts.is_empty() {
+                let bound = if exact_bounds { " (lower bound)" } else { "" };
+                rt_series.push(Series::new(format!("FLIP exact: eta doubling its rate{bound}, {mesh}"), exact_pts, style).with_color(3));
             }
         }
         rt_series.push(Series::new("Eq. 29: 16 C", vec![(0.08, 1.28), (1.2, 19.2)], Style::Line).with_color(7));
@@ -1087,7 +1139,7 @@ impl Study for Diffusion {
                 log_x: true,
                 log_y: true,
                 x_range: Some((0.08, 1.2)),
-                y_range: Some((0.5, 500.0)),
+                y_range: Some((0.5, 1e4)),
             },
             &rt_series,
         )?;
@@ -1107,6 +1159,8 @@ impl Study for Diffusion {
                 "ppm_gamma_eta0",
                 "ppm_eta_double",
                 "ppm_grid_rm_double",
+                "exact_eta_double",
+                "exact_grid_rm_double",
                 "eq29_16C",
             ],
             &rt_rm_rows,
@@ -1194,6 +1248,25 @@ impl Study for Diffusion {
             .filter(|j| rt_num(j, "grid_rm_equivalent_exact").is_finite())
             .map(|j| (rt_num(j, "C"), rt_num(j, "grid_rm_equivalent_exact")))
             .collect();
+        // The doubling procedure on the exact inverse's own rate: (C, rate at eta = 0, grid Rm,
+        // grid Rm over the lumped one's, whether the grid Rm is only a lower bound).
+        let exact_double: Vec<ExactDoubling> = rt_rm_json
+            .iter()
+            .filter(|j| rt_num(j, "exact_grid_rm_double").is_finite())
+            .map(|j| {
+                let bracket = |k: usize| j["exact_eta_double_bracket"][k].as_f64().unwrap_or(f64::NAN);
+                let scale = rt_num(j, "exact_grid_rm_double") * rt_num(j, "exact_eta_double");
+                ExactDoubling {
+                    c: rt_num(j, "C"),
+                    gamma0: rt_num(j, "exact_gamma_eta0"),
+                    grid_rm: rt_num(j, "exact_grid_rm_double"),
+                    over_lumped: rt_num(j, "exact_over_lumped_grid_rm_double"),
+                    lower_bound: j["exact_grid_rm_double_is_lower_bound"] == true,
+                    grid_rm_bracket: [scale / bracket(1), scale / bracket(0)],
+                }
+            })
+            .collect();
+        let exact_double_text = exact_double.iter().map(ExactDoubling::text).collect::<Vec<_>>().join(", ");
         let lumped_g0_30: Vec<f64> = rt_rm_json.iter().filter(|j| j["nx"] == 30).map(|j| rt_num(j, "lumped_gamma_eta0")).collect();
         let lumped_g0_span = span(&lumped_g0_30);
         let fine: Vec<&Value> = rt_rm_json.iter().filter(|j| j["nx"] == 60).collect();
@@ -1259,6 +1332,14 @@ impl Study for Diffusion {
             ("rt_runs", json!(rt_json)),
             ("rt_grid_rm", json!(rt_rm_json)),
             (
+                "exact_doubling_grid_rm",
+                json!(exact_double
+                    .iter()
+                    .map(|d| json!({"C": d.c, "exact_gamma_eta0": d.gamma0, "grid_rm": d.grid_rm, "over_lumped": d.over_lumped,
+                        "lower_bound": d.lower_bound, "grid_rm_bracket": d.grid_rm_bracket}))
+                    .collect::<Vec<_>>()),
+            ),
+            (
                 "rt_row4",
                 json!({"C": c_row4, "lumped": r4_l, "series": r4_s, "exact": r4_e, "paper_lumped": PAPER_ROW4, "issue_target_exact": 0.02,
                 "lumped_range_over_C": [r4_lumped_span.0, r4_lumped_span.1], "lumped_C": plan.row4_lumped,
@@ -1300,7 +1381,6 @@ impl Study for Diffusion {
             agree: Agreement::No,
             note: "Measured from the wave-speed deficit against the exact inverse at equal U and dt; it does not depend on C or U. Quadratic splines with 3 x 3 particles per cell give about 1/4; the paper's 1/16 is not reproduced.".into(),
         });
-        let eq_txt2 = equiv_all.iter().map(|(c, g)| format!("{g:.1} at C = {c}")).collect::<Vec<_>>().join(", ");
         let eq_txt = equiv_all.iter().map(|(c, g)| format!("{g:.1} at C = {c}")).collect::<Vec<_>>().join(", ");
         claims.push(Claim {
             statement: "Sec. IV.B: the resistivity that doubles the growth of the nearly stable RT mode corresponds to Rm ~ 250, grid Rm ~ 17".into(),
@@ -1330,18 +1410,19 @@ impl Study for Diffusion {
             statement: "Sec. V: the approximate inverse limits the magnetic Reynolds number; an exact inverse would do better".into(),
             paper: "better evaluation of Eq. 21 needed".into(),
             flip: format!(
-                "row 4 growth at C = {c_row4}: lumped {}, series {}, exact {} (cost per step x{:.1} series, x{:.1} exact); wave damping grid Rm exact/lumped {:.2} to {:.2}",
+                "row 4 growth at C = {c_row4}: lumped {}, series {}, exact {} (cost per step x{:.1} series, x{:.1} exact); wave damping grid Rm exact/lumped {:.2} to {:.2}; RT doubling grid Rm of the exact inverse {}",
                 f3(r4_l),
                 f3(r4_s),
                 f3(r4_e),
                 cost_rt_series,
                 cost_rt_exact,
                 exact_lumped_lo,
-                exact_lumped_hi
+                exact_lumped_hi,
+                if exact_double_text.is_empty() { "n/a".to_string() } else { exact_double_text.clone() }
             ),
             ppm: "n/a".into(),
             agree: Agreement::Partly,
-            note: "The exact inverse removes the spurious RT growth (the lumped inverse's weakened tension) but not the wave damping, which the exact inverse shares: the factor of ten in damping-based grid Rm is not there.".into(),
+            note: "By the paper's own procedure (the eta that doubles the marginal RT mode) the exact inverse's grid Rm is far above the lumped one's: it removes the lumped inverse's weakened tension. By the damping of an Alfven wave it is not: that damping comes from the velocity transfer, which every inverse shares, so the factor of ten in damping-based grid Rm is not there.".into(),
         });
         claims.push(Claim {
             statement: "Sec. IV.A: FLIP's diffusivity does not depend on the flow velocity (Galilean invariance)".into(),
@@ -1355,11 +1436,11 @@ impl Study for Diffusion {
         // ---- Report.
         let rt_table = {
             let mut s = String::from(
-                "| mesh | C = A dt/dy | lumped rate, eta = 0 | eta doubling it | Rm | grid Rm | exact rate, eta = 0 | exact-equivalent eta | Rm | grid Rm | PPM rate, eta = 0 | eta doubling it | grid Rm | 16 C |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
+                "| mesh | C = A dt/dy | lumped rate, eta = 0 | eta doubling it | Rm | grid Rm | exact rate, eta = 0 | exact-equivalent eta | Rm | grid Rm | PPM rate, eta = 0 | eta doubling it | grid Rm | exact: eta doubling its rate | grid Rm | 16 C |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
             );
             for j in &rt_rm_json {
                 s.push_str(&format!(
-                    "| {} x {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {:.1} |\n",
+                    "| {} x {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {}{} | {}{} | {:.1} |\n",
                     j["nx"],
                     j["ny"],
                     rt_num(j, "C"),
@@ -1374,6 +1455,10 @@ impl Study for Diffusion {
                     f3(rt_num(j, "ppm_gamma_eta0")),
                     g3(rt_num(j, "ppm_eta_double")),
                     g3(rt_num(j, "ppm_grid_rm_double")),
+                    if j["exact_grid_rm_double_is_lower_bound"] == true { "<= " } else { "" },
+                    g3(rt_num(j, "exact_eta_double")),
+                    if j["exact_grid_rm_double_is_lower_bound"] == true { ">= " } else { "" },
+                    g3(rt_num(j, "exact_grid_rm_double")),
                     16.0 * rt_num(j, "C")
                 ));
             }
@@ -1459,7 +1544,16 @@ impl Study for Diffusion {
         let lumped_over_theory = lumped_g0_span.0 / rt_growth_rate(ATWOOD, ROW3, Some(15));
         let lumped_over_paper = lumped_g0_span.0 / 0.098;
         let r4_over_paper = r4_lumped_span.0 / PAPER_ROW4;
-        let eq_text = if eq_txt2.is_empty() { "n/a".to_string() } else { eq_txt2.clone() };
+        let eq_text = if eq_txt.is_empty() { "n/a".to_string() } else { eq_txt.clone() };
+        let exact_double_md = if exact_double_text.is_empty() {
+            String::new()
+        } else {
+            format!(
+                " The same doubling procedure applied to the exact inverse's own rate gives grid Rm {exact_double_text}. That rate is \
+                 near what the fit resolves (the stable PPM runs fit 0.015), so these are orders of magnitude: the exact inverse \
+                 behaves like grid Rm in the hundreds to a thousand where the lumped one behaves like grid Rm 2."
+            )
+        };
         let unstable_text = if unstable.is_empty() {
             "No RT run went unstable.".to_string()
         } else {
@@ -1534,7 +1628,7 @@ impl Study for Diffusion {
              {lop:.1}x the paper's 0.098), and the doubling grid Rm is {gd_lo:.2} to {gd_hi:.2}: neither follows 16 C, which grows \
              tenfold over this range. The more direct measure of the lumped inverse's resistivity, the eta at which FLIP with the \
              exact inverse grows as fast as the lumped FLIP at eta = 0, gives grid Rm {eq_text} (Rm = 15 x that; paper: grid Rm 17, \
-             Rm 250).{fine_text}{fine_rt} {unstable_text}{stable_text}\n\n\
+             Rm 250).{exact_double_md}{fine_text}{fine_rt} {unstable_text}{stable_text}\n\n\
              ![RT growth against C](rt_growth_vs_c.png)\n\n\
              **Table I row 4** ((kA)^2/kg = 0.62, theory 0, paper's FLIP 0.072), growth rate gamma / sqrt(kg), 30 x 15:\n\n{row4_table}\n\
              At C = {c_row4}: lumped {r4l}, series {r4s}, exact {r4e} (issue target for the exact inverse: below 0.02). The lumped \
