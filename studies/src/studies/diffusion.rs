@@ -1139,7 +1139,8 @@ impl Study for Diffusion {
                 log_x: true,
                 log_y: true,
                 x_range: Some((0.08, 1.2)),
-                y_range: Some((0.5, 1e4)),
+                // Headroom above the exact inverse's points for the legend.
+                y_range: Some((0.5, 1e5)),
             },
             &rt_series,
         )?;
