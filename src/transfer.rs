@@ -351,7 +351,10 @@ impl LeastNorm {
         let mut rel = 1.0;
         for _ in 0..terms.max(1) {
             for c in 0..lambda.len() {
-                lambda[c] += residual[c] / diagonal[c];
+                // A cell no particle reaches (zero row sum) has a zero round-trip row: nothing to solve.
+                if diagonal[c] > 0.0 {
+                    lambda[c] += residual[c] / diagonal[c];
+                }
             }
             round_trip(mesh, order, p, index, weight, at_particles, transfer, lambda, residual);
             for c in 0..residual.len() {
