@@ -112,6 +112,9 @@ fn num(case: &Case, key: &str) -> f64 {
     case.number(key).unwrap_or(f64::NAN)
 }
 
+/// The numbers of each run's summary that the map records (JSON and CSV), in table order.
+const RECORDED: [&str; 9] = ["steps", "dt_min", "dt_max", "wall_s", "mass_rel", "momentum_abs", "energy_rel", "flux_rel", "divb_max"];
+
 impl Study for StiffStudy {
     fn name(&self) -> &'static str {
         "stiff"
@@ -143,22 +146,7 @@ impl Study for StiffStudy {
         let results = run_cases(&specs, ctx)?;
         let out = &ctx.out;
 
-        let header = [
-            "case",
-            "method",
-            "status",
-            "steps",
-            "dt_min",
-            "dt_max",
-            "wall_s",
-            "mass_rel",
-            "momentum_abs",
-            "energy_rel",
-            "flux_rel",
-            "divb_max",
-            "negative_particles",
-            "metric",
-        ];
+        let header: Vec<&str> = ["case", "method", "status"].into_iter().chain(RECORDED).chain(["negative_particles", "metric"]).collect();
         let mut table = String::from("| Case | Method | Outcome | Steps | dt min / max | Wall s | Mass | Momentum | Energy | Flux | div B | Neg. I particles | Error vs exact |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
         let mut rows_json = Vec::new();
         let mut csv_rows = Vec::new();
@@ -186,31 +174,19 @@ impl Study for StiffStudy {
                 neg.map_or("-".to_string(), |v| format!("{v:.0}")),
                 metric.as_ref().map_or("-".to_string(), |(name, v)| format!("{name} {v:.3e}")),
             ));
-            rows_json.push(json!({
+            let mut row = json!({
                 "case": s.label, "family": s.family, "parameter": s.parameter, "method": method,
                 "status": if case.stopped.is_none() { "completed" } else { "stopped" },
-                "message": case.stopped, "steps": num(case, "steps"), "dt_min": num(case, "dt_min"),
-                "dt_max": num(case, "dt_max"), "wall_s": num(case, "wall_s"), "mass_rel": num(case, "mass_rel"),
-                "momentum_abs": num(case, "momentum_abs"), "energy_rel": num(case, "energy_rel"),
-                "flux_rel": num(case, "flux_rel"), "divb_max": num(case, "divb_max"),
-                "negative_energy_particles_max": neg, "metrics": case.summary["metrics"].clone(),
-            }));
-            csv_rows.push(vec![
-                k as f64,
-                (k % methods.len()) as f64,
-                if case.stopped.is_none() { 1.0 } else { 0.0 },
-                num(case, "steps"),
-                num(case, "dt_min"),
-                num(case, "dt_max"),
-                num(case, "wall_s"),
-                num(case, "mass_rel"),
-                num(case, "momentum_abs"),
-                num(case, "energy_rel"),
-                num(case, "flux_rel"),
-                num(case, "divb_max"),
-                neg.unwrap_or(f64::NAN),
-                metric.map_or(f64::NAN, |m| m.1),
-            ]);
+                "message": case.stopped, "negative_energy_particles_max": neg, "metrics": case.summary["metrics"].clone(),
+            });
+            for key in RECORDED {
+                row[key] = json!(num(case, key));
+            }
+            rows_json.push(row);
+            let mut csv = vec![k as f64, (k % methods.len()) as f64, if case.stopped.is_none() { 1.0 } else { 0.0 }];
+            csv.extend(RECORDED.iter().map(|key| num(case, key)));
+            csv.extend([neg.unwrap_or(f64::NAN), metric.map_or(f64::NAN, |m| m.1)]);
+            csv_rows.push(csv);
         }
         write_csv(&out.join("stability_map.csv"), &header, &csv_rows)?;
 
