@@ -276,6 +276,24 @@ pub fn log_slope(points: &[(f64, f64)], x0: f64, x1: f64) -> f64 {
     num / den
 }
 
+/// x with `digits` decimals, "n/a" when it is not finite (report text).
+pub fn fixed(x: f64, digits: usize) -> String {
+    if x.is_finite() {
+        format!("{x:.digits$}")
+    } else {
+        "n/a".into()
+    }
+}
+
+/// A relative change as a signed percentage, "n/a" when it is not finite (report text).
+pub fn signed_pct(x: f64) -> String {
+    if x.is_finite() {
+        format!("{:+.1}%", 100.0 * x)
+    } else {
+        "n/a".into()
+    }
+}
+
 /// Trapezoidal integral of samples y(t).
 pub fn trapezoid(t: &[f64], y: &[f64]) -> f64 {
     t.windows(2).zip(y.windows(2)).map(|(a, b)| 0.5 * (a[1] - a[0]) * (b[0] + b[1])).sum()

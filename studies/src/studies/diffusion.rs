@@ -21,7 +21,9 @@
 //!
 //! Every run has a fixed time step (`method.dt`), so that C is exactly the value plotted.
 
-use crate::study::{log_crossing, object, run_cases, write_csv, Agreement, Case, CaseSpec, Claim, Context, Report, Study, StudyError};
+use crate::study::{
+    fixed, log_crossing, object, run_cases, write_csv, Agreement, Case, CaseSpec, Claim, Context, Report, Study, StudyError,
+};
 use flipmhd::mesh::centroid;
 use flipmhd::output::figures::{line_plot, Axes, Series, Style};
 use flipmhd::scene::generators::rt_growth_rate;
@@ -386,14 +388,6 @@ fn rt_fit(case: &Case, r: &Rt) -> RtFit {
     let pts: Vec<(f64, f64)> = t.iter().copied().zip(e.iter().copied()).collect();
     let gamma = 0.5 * crate::study::log_slope(&pts, RT_T0, t1);
     RtFit { gamma, t1, c_actual, wall_s, time_per_step_s, stopped: None }
-}
-
-fn f3(x: f64) -> String {
-    if x.is_finite() {
-        format!("{x:.3}")
-    } else {
-        "n/a".into()
-    }
 }
 
 fn g3(x: f64) -> String {
@@ -1412,9 +1406,9 @@ impl Study for Diffusion {
             paper: "better evaluation of Eq. 21 needed".into(),
             flip: format!(
                 "row 4 growth at C = {c_row4}: lumped {}, series {}, exact {} (cost per step x{:.1} series, x{:.1} exact); wave damping grid Rm exact/lumped {:.2} to {:.2}; RT doubling grid Rm of the exact inverse {}",
-                f3(r4_l),
-                f3(r4_s),
-                f3(r4_e),
+                fixed(r4_l, 3),
+                fixed(r4_s, 3),
+                fixed(r4_e, 3),
                 cost_rt_series,
                 cost_rt_exact,
                 exact_lumped_lo,
@@ -1445,15 +1439,15 @@ impl Study for Diffusion {
                     j["nx"],
                     j["ny"],
                     rt_num(j, "C"),
-                    f3(rt_num(j, "lumped_gamma_eta0")),
+                    fixed(rt_num(j, "lumped_gamma_eta0"), 3),
                     g3(rt_num(j, "eta_double")),
                     g3(rt_num(j, "rm_double")),
                     g3(rt_num(j, "grid_rm_double")),
-                    f3(rt_num(j, "exact_gamma_eta0")),
+                    fixed(rt_num(j, "exact_gamma_eta0"), 3),
                     g3(rt_num(j, "eta_equivalent_exact")),
                     g3(rt_num(j, "rm_equivalent_exact")),
                     g3(rt_num(j, "grid_rm_equivalent_exact")),
-                    f3(rt_num(j, "ppm_gamma_eta0")),
+                    fixed(rt_num(j, "ppm_gamma_eta0"), 3),
                     g3(rt_num(j, "ppm_eta_double")),
                     g3(rt_num(j, "ppm_grid_rm_double")),
                     if j["exact_grid_rm_double_is_lower_bound"] == true { "<= " } else { "" },
@@ -1474,7 +1468,7 @@ impl Study for Diffusion {
                 None => "-".to_string(),
                 Some(f) if f.stopped.is_some() => "stopped (unstable)".to_string(),
                 Some(f) if f.gamma > ATWOOD.sqrt() => format!("unstable ({:.2})", f.gamma),
-                Some(f) => f3(f.gamma),
+                Some(f) => fixed(f.gamma, 3),
             };
             for c in cs {
                 s.push_str(&format!("| {c} | {} | {} | {} |\n", show("lumped", c), show("series", c), show("exact", c)));
@@ -1523,14 +1517,14 @@ impl Study for Diffusion {
         let stable_probe: Vec<String> = exact_probe
             .iter()
             .filter(|p| p.2.is_none() && p.3 < ATWOOD.sqrt())
-            .map(|p| format!("{} at C = {} ({})", method_name(p.0), p.1, f3(p.3)))
+            .map(|p| format!("{} at C = {} ({})", method_name(p.0), p.1, fixed(p.3, 3)))
             .collect();
         let fine_text = if fine.is_empty() {
             String::new()
         } else {
             format!(
                 " On 60 x 30 the lumped rate at eta = 0 is {} and the doubling grid Rm {} (C = {}).",
-                fine.iter().map(|j| f3(rt_num(j, "lumped_gamma_eta0"))).collect::<Vec<_>>().join(", "),
+                fine.iter().map(|j| fixed(rt_num(j, "lumped_gamma_eta0"), 3)).collect::<Vec<_>>().join(", "),
                 fine.iter().map(|j| g3(rt_num(j, "grid_rm_double"))).collect::<Vec<_>>().join(", "),
                 fine.iter().map(|j| format!("{}", rt_num(j, "C"))).collect::<Vec<_>>().join(", ")
             )
@@ -1690,9 +1684,9 @@ impl Study for Diffusion {
             lop = lumped_over_paper,
             gd_lo = grid_double_span.0,
             gd_hi = grid_double_span.1,
-            r4l = f3(r4_l),
-            r4s = f3(r4_s),
-            r4e = f3(r4_e),
+            r4l = fixed(r4_l, 3),
+            r4s = fixed(r4_s, 3),
+            r4e = fixed(r4_e, 3),
             r4_lo = r4_lumped_span.0,
             r4_hi = r4_lumped_span.1,
             row4_cs = plan.row4_lumped,

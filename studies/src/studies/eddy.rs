@@ -10,7 +10,8 @@
 
 use crate::frames::{frame_difference, shift_rows, symmetry_error, Layout};
 use crate::study::{
-    run_case, run_cases, series_csv, trapezoid, write_csv, Agreement, Case, CaseSpec, Claim, Context, Report, Snapshot, Study, StudyError,
+    fixed, run_case, run_cases, series_csv, signed_pct, trapezoid, write_csv, Agreement, Case, CaseSpec, Claim, Context, Report, Snapshot,
+    Study, StudyError,
 };
 use flipmhd::mesh::{Geometry, Mesh};
 use flipmhd::output::figures::{self, Axes, Colormap, MapPanel, Series, Style};
@@ -536,21 +537,9 @@ fn heating_figure(
 // ---------------------------------------------------------------------------------------
 // Formatting.
 
-fn pct(x: f64) -> String {
-    format!("{:+.1}%", 100.0 * x)
-}
-
 fn sci(x: f64) -> String {
     if x.is_finite() {
         format!("{x:.3e}")
-    } else {
-        "n/a".into()
-    }
-}
-
-fn fix(x: f64, d: usize) -> String {
-    if x.is_finite() {
-        format!("{x:.d$}")
     } else {
         "n/a".into()
     }
@@ -1023,14 +1012,14 @@ impl Study for Eddy {
             flip: format!(
                 "peak {} at t = {} vs {} at t = {} ({}); H(T) {} vs {}",
                 sci(fs.peak),
-                fix(fs.peak_time, 2),
+                fixed(fs.peak_time, 2),
                 sci(fm.peak),
-                fix(fm.peak_time, 2),
-                pct(flip_peak_diff),
+                fixed(fm.peak_time, 2),
+                signed_pct(flip_peak_diff),
                 sci(fs.h_end),
                 sci(fm.h_end)
             ),
-            ppm: format!("peak {} vs {} ({})", sci(ps.peak), sci(pm.peak), pct(ppm_peak_diff)),
+            ppm: format!("peak {} vs {} ({})", sci(ps.peak), sci(pm.peak), signed_pct(ppm_peak_diff)),
             agree: if frames_agree { Agreement::Yes } else if flip_peak_diff.abs() < ppm_peak_diff.abs() { Agreement::Partly } else { Agreement::No },
             note: format!(
                 "FLIP's peak heating is frame-independent to {:.0}% (PPM's to {:.0}%), but it comes at t = {:.1}, not 7.5: the peak time is set by the growth of the secondary eddies, which depends on the unrecorded details of the paper's initial state and mesh.",
@@ -1044,21 +1033,21 @@ impl Study for Eddy {
             paper: "very small differences (Figs. 10, 12) vs a much greater effect of the frame motion in the Eulerian runs".into(),
             flip: format!(
                 "rel. L2 frame difference at t = T: vorticity {}, B {}, field lines δA_z {} (T/2: {}, {}, {})",
-                fix(flip_fd_w, 3),
-                fix(flip_fd_b, 3),
-                fix(flip_fd_a, 3),
-                fix(flip_fd_w_half, 3),
-                fix(flip_fd_b_half, 3),
-                fix(flip_fd_a_half, 3)
+                fixed(flip_fd_w, 3),
+                fixed(flip_fd_b, 3),
+                fixed(flip_fd_a, 3),
+                fixed(flip_fd_w_half, 3),
+                fixed(flip_fd_b_half, 3),
+                fixed(flip_fd_a_half, 3)
             ),
             ppm: format!(
                 "at T: {}, {}, {} (T/2: {}, {}, {})",
-                fix(ppm_fd_w, 3),
-                fix(ppm_fd_b, 3),
-                fix(ppm_fd_a, 3),
-                fix(ppm_fd_w_half, 3),
-                fix(ppm_fd_b_half, 3),
-                fix(ppm_fd_a_half, 3)
+                fixed(ppm_fd_w, 3),
+                fixed(ppm_fd_b, 3),
+                fixed(ppm_fd_a, 3),
+                fixed(ppm_fd_w_half, 3),
+                fixed(ppm_fd_b_half, 3),
+                fixed(ppm_fd_a_half, 3)
             ),
             agree: match fd_wins {
                 3 if flip_fd_a < 0.1 => Agreement::Yes,
@@ -1070,8 +1059,8 @@ impl Study for Eddy {
                  FLIP's differences are no small noise either: its moving run carries grid-scale vorticity noise from the particles crossing the cells \
                  (the symmetry error of its vorticity is {} already at t = {}), and the unstable shear layer amplifies it, as the paper itself argues.",
                 if fd_wins < 3 { " (the sharper FLIP fields are penalised more by an L2 norm for the same displacement)" } else { "" },
-                fix(sym_at(1, 0, times[1]), 3),
-                fix(times[1], 2)
+                fixed(sym_at(1, 0, times[1]), 3),
+                fixed(times[1], 2)
             ),
         });
         claims.push(Claim {
@@ -1091,8 +1080,8 @@ impl Study for Eddy {
         claims.push(Claim {
             statement: "PLUTO's heating drops by 40-50% in the moving frame; FLIP's does not".into(),
             paper: "-40% (Fig. 19 caption), -50% (text)".into(),
-            flip: format!("peak {}, total heat {}", pct(flip_peak_diff), pct(flip_q_diff)),
-            ppm: format!("peak {}, total heat {}", pct(ppm_peak_diff), pct(ppm_q_diff)),
+            flip: format!("peak {}, total heat {}", signed_pct(flip_peak_diff), signed_pct(flip_q_diff)),
+            ppm: format!("peak {}, total heat {}", signed_pct(ppm_peak_diff), signed_pct(ppm_q_diff)),
             agree: if (-0.6..=-0.3).contains(&ppm_peak_diff) {
                 Agreement::Yes
             } else if ppm_peak_diff < -0.1 {
@@ -1108,11 +1097,11 @@ impl Study for Eddy {
             paper: "symmetry lost with PLUTO, kept with FLIP (qualitative)".into(),
             flip: format!(
                 "||f - R_pi f||/||f|| at T, moving: vorticity {}, B {}; stationary {:.0e}",
-                fix(fm.sym_w, 3),
-                fix(fm.sym_b, 3),
+                fixed(fm.sym_w, 3),
+                fixed(fm.sym_b, 3),
                 fs.sym_w.max(fs.sym_b)
             ),
-            ppm: format!("moving: vorticity {}, B {}; stationary {:.0e}", fix(pm.sym_w, 3), fix(pm.sym_b, 3), ps.sym_w.max(ps.sym_b)),
+            ppm: format!("moving: vorticity {}, B {}; stationary {:.0e}", fixed(pm.sym_w, 3), fixed(pm.sym_b, 3), ps.sym_w.max(ps.sym_b)),
             agree: if sym_holds {
                 if fm.sym_b < 0.1 {
                     Agreement::Yes
@@ -1129,19 +1118,19 @@ impl Study for Eddy {
             paper: "1.75".into(),
             flip: format!(
                 "{} s + {} s ({} + {} steps, {} ms/step)",
-                fix(fs.wall, 2),
-                fix(fm.wall, 2),
+                fixed(fs.wall, 2),
+                fixed(fm.wall, 2),
                 fs.steps,
                 fm.steps,
-                fix(1e3 * fs.per_step, 2)
+                fixed(1e3 * fs.per_step, 2)
             ),
             ppm: format!(
                 "{} s + {} s ({} + {} steps, {} ms/step); FLIP/PPM wall {:.2}, per step {:.2}",
-                fix(ps.wall, 2),
-                fix(pm.wall, 2),
+                fixed(ps.wall, 2),
+                fixed(pm.wall, 2),
                 ps.steps,
                 pm.steps,
-                fix(1e3 * ps.per_step, 2),
+                fixed(1e3 * ps.per_step, 2),
                 cost_ratio,
                 step_ratio
             ),
@@ -1296,36 +1285,36 @@ impl Study for Eddy {
                 "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n",
                 s.label,
                 sci(s.peak),
-                fix(s.peak_time, 2),
+                fixed(s.peak_time, 2),
                 sci(s.h_end),
                 sci(s.q),
-                fix(s.e_mag_ratio, 3),
+                fixed(s.e_mag_ratio, 3),
                 sci(s.sym_w),
                 sci(s.sym_b),
-                fix(s.wall, 2),
+                fixed(s.wall, 2),
                 s.steps,
-                fix(1e3 * s.per_step, 2)
+                fixed(1e3 * s.per_step, 2)
             ));
         }
         md.push_str(&format!(
             "\n| Method | peak H moving / stationary | total heat moving / stationary | frame difference ω (T/2, T) | frame difference B (T/2, T) | frame difference δA_z (T/2, T) |\n|---|---|---|---|---|---|\n\
              | FLIP | {} | {} | {}, {} | {}, {} | {}, {} |\n| PPM | {} | {} | {}, {} | {}, {} | {}, {} |\n\n",
-            fix(fm.peak / fs.peak, 3),
-            fix(fm.q / fs.q, 3),
-            fix(flip_fd_w_half, 3),
-            fix(flip_fd_w, 3),
-            fix(flip_fd_b_half, 3),
-            fix(flip_fd_b, 3),
-            fix(flip_fd_a_half, 3),
-            fix(flip_fd_a, 3),
-            fix(pm.peak / ps.peak, 3),
-            fix(pm.q / ps.q, 3),
-            fix(ppm_fd_w_half, 3),
-            fix(ppm_fd_w, 3),
-            fix(ppm_fd_b_half, 3),
-            fix(ppm_fd_b, 3),
-            fix(ppm_fd_a_half, 3),
-            fix(ppm_fd_a, 3),
+            fixed(fm.peak / fs.peak, 3),
+            fixed(fm.q / fs.q, 3),
+            fixed(flip_fd_w_half, 3),
+            fixed(flip_fd_w, 3),
+            fixed(flip_fd_b_half, 3),
+            fixed(flip_fd_b, 3),
+            fixed(flip_fd_a_half, 3),
+            fixed(flip_fd_a, 3),
+            fixed(pm.peak / ps.peak, 3),
+            fixed(pm.q / ps.q, 3),
+            fixed(ppm_fd_w_half, 3),
+            fixed(ppm_fd_w, 3),
+            fixed(ppm_fd_b_half, 3),
+            fixed(ppm_fd_b, 3),
+            fixed(ppm_fd_a_half, 3),
+            fixed(ppm_fd_a, 3),
         ));
         md.push_str(&format!(
             "PPM's peak heating is {:.2} of FLIP's in the stationary frame and {:.2} in the moving frame. \
@@ -1360,18 +1349,18 @@ impl Study for Eddy {
                 "| {0} x {0}{1} | {2} \\| {3} | {4} \\| {5} | {6} \\| {7} | {8} \\| {9} | {10} \\| {11} | {12} \\| {13} |\n",
                 f.n,
                 if f.n == n { " (figures)" } else { "" },
-                pct(f.peak_diff[0]),
-                pct(f.peak_diff[1]),
-                fix(f.fd[0][0], 3),
-                fix(f.fd[1][0], 3),
-                fix(f.fd[0][1], 3),
-                fix(f.fd[1][1], 3),
-                fix(f.fd[0][2], 3),
-                fix(f.fd[1][2], 3),
-                fix(f.sym[0][0], 3),
-                fix(f.sym[1][0], 3),
-                fix(f.sym[0][1], 3),
-                fix(f.sym[1][1], 3),
+                signed_pct(f.peak_diff[0]),
+                signed_pct(f.peak_diff[1]),
+                fixed(f.fd[0][0], 3),
+                fixed(f.fd[1][0], 3),
+                fixed(f.fd[0][1], 3),
+                fixed(f.fd[1][1], 3),
+                fixed(f.fd[0][2], 3),
+                fixed(f.fd[1][2], 3),
+                fixed(f.sym[0][0], 3),
+                fixed(f.sym[1][0], 3),
+                fixed(f.sym[0][1], 3),
+                fixed(f.sym[1][1], 3),
             ));
         }
         let list = |keep: &dyn Fn(&FrameStats) -> bool| {
@@ -1411,12 +1400,12 @@ impl Study for Eddy {
                 "| {fname} | FLIP {n} x {n} | {} | {} | 1 | 1 | 0 | 0 | {} |\n| {fname} | FLIP {fine} x {fine} | {} | {} | {} | {} | - | - | {} |\n",
                 sci(lad.flip.peak),
                 sci(lad.flip.q),
-                fix(lad.flip.wall, 1),
+                fixed(lad.flip.wall, 1),
                 sci(lad.fine.peak),
                 sci(lad.fine.q),
-                fix(lad.fine.q / lad.flip.q, 3),
-                fix(lad.fine.gain / lad.flip.gain, 3),
-                fix(lad.fine.wall, 1),
+                fixed(lad.fine.q / lad.flip.q, 3),
+                fixed(lad.fine.gain / lad.flip.gain, 3),
+                fixed(lad.fine.wall, 1),
             ));
             for k in 0..lad.ns.len() {
                 let m = lad.ns[k];
@@ -1424,11 +1413,11 @@ impl Study for Eddy {
                     "| {fname} | PPM {m} x {m} | {} | {} | {} | {} | {} | {} | {} |\n",
                     sci(lad.ppm[k].peak),
                     sci(lad.ppm[k].q),
-                    fix(lad.q_ratio[k], 3),
-                    fix(lad.gain_ratio[k], 3),
-                    fix(lad.d_h[k], 3),
-                    fix(lad.d_e[k], 3),
-                    fix(lad.ppm[k].wall, 1),
+                    fixed(lad.q_ratio[k], 3),
+                    fixed(lad.gain_ratio[k], 3),
+                    fixed(lad.d_h[k], 3),
+                    fixed(lad.d_e[k], 3),
+                    fixed(lad.ppm[k].wall, 1),
                 ));
             }
         }

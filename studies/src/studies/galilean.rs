@@ -16,7 +16,7 @@
 
 use crate::frames::{frame_difference, symmetry_error};
 use crate::study::{
-    object, run_cases, trapezoid, write_csv, Agreement, Case, CaseSpec, Claim, Context, Report, Snapshot, Study, StudyError,
+    object, run_cases, signed_pct, trapezoid, write_csv, Agreement, Case, CaseSpec, Claim, Context, Report, Snapshot, Study, StudyError,
 };
 use flipmhd::output::figures::{line_plot, Axes, Series, Style};
 use serde_json::{json, Value};
@@ -268,14 +268,6 @@ fn e2(x: f64) -> String {
 fn apct(x: f64) -> String {
     if x.is_finite() {
         format!("{:.1}%", 100.0 * x.abs())
-    } else {
-        "n/a".into()
-    }
-}
-
-fn pct(x: f64) -> String {
-    if x.is_finite() {
-        format!("{:+.1}%", 100.0 * x)
     } else {
         "n/a".into()
     }
@@ -582,25 +574,25 @@ impl Study for Galilean {
                     "U/(omega R) = {u1:.2}: frame difference B {}, vorticity {}, peak heating {}; U/(omega R) = {ul:.2}: {}, {}, {} (own Courant-0.5 steps at {u1:.2}: {}, {}, {})",
                     e2(f[paper_like].fd_end[1]),
                     e2(f[paper_like].fd_end[0]),
-                    pct(f[paper_like].peak_rel),
+                    signed_pct(f[paper_like].peak_rel),
                     e2(f[last].fd_end[1]),
                     e2(f[last].fd_end[0]),
-                    pct(f[last].peak_rel),
+                    signed_pct(f[last].peak_rel),
                     e2(eddy_c[0][paper_like].fd_end[1]),
                     e2(eddy_c[0][paper_like].fd_end[0]),
-                    pct(eddy_c[0][paper_like].peak_rel)
+                    signed_pct(eddy_c[0][paper_like].peak_rel)
                 ),
                 ppm: format!(
                     "{}, {}, {}; {}, {}, {} ({}, {}, {})",
                     e2(p[paper_like].fd_end[1]),
                     e2(p[paper_like].fd_end[0]),
-                    pct(p[paper_like].peak_rel),
+                    signed_pct(p[paper_like].peak_rel),
                     e2(p[last].fd_end[1]),
                     e2(p[last].fd_end[0]),
-                    pct(p[last].peak_rel),
+                    signed_pct(p[last].peak_rel),
                     e2(eddy_c[1][paper_like].fd_end[1]),
                     e2(eddy_c[1][paper_like].fd_end[0]),
-                    pct(eddy_c[1][paper_like].peak_rel)
+                    signed_pct(eddy_c[1][paper_like].peak_rel)
                 ),
                 agree: if f[last].fd_end[1] < 0.5 * p[last].fd_end[1] && f[last].peak_rel.abs() < 0.1 { Agreement::Partly } else { Agreement::No },
                 note: format!(
@@ -662,7 +654,7 @@ impl Study for Galilean {
                         e2(r.sym_end[1]),
                         e2(r.sym_half[0]),
                         r.peak,
-                        pct(r.peak_rel),
+                        signed_pct(r.peak_rel),
                         r.peak_time,
                         r.steps,
                         r.wall_s
@@ -768,8 +760,8 @@ impl Study for Galilean {
                     String::new()
                 }
             },
-            dt_f = pct(eddy_c[0][0].peak / f[0].peak - 1.0),
-            dt_p = pct(eddy_c[1][0].peak / p[0].peak - 1.0),
+            dt_f = signed_pct(eddy_c[0][0].peak / f[0].peak - 1.0),
+            dt_p = signed_pct(eddy_c[1][0].peak / p[0].peak - 1.0),
             c_steps0 = eddy_c[0][0].steps,
             f_steps0 = f[0].steps,
             n = plan.n,

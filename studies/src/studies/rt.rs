@@ -12,8 +12,8 @@
 //! eta that doubles the growth rate of the 0.60 case, as magnetic Reynolds numbers.
 
 use crate::study::{
-    log_crossing, log_slope, object, run_cases, series_csv, write_csv, Agreement, Case, CaseSpec, Claim, Context, Report, Snapshot, Study,
-    StudyError,
+    fixed, log_crossing, log_slope, object, run_cases, series_csv, write_csv, Agreement, Case, CaseSpec, Claim, Context, Report, Snapshot,
+    Study, StudyError,
 };
 use flipmhd::output::figures::{contour_lines, levels, line_plot, map_figure, Axes, Colormap, MapPanel, Series, Style};
 use flipmhd::scene::generators::rt_growth_rate;
@@ -520,7 +520,6 @@ impl Study for RtStudy {
             ("wall_s_cases", Value::Object(cases.iter().map(|c| (c.label.clone(), json!(c.number("wall_s")))).collect())),
         ]);
 
-        let f3 = |x: f64| if x.is_finite() { format!("{x:.3}") } else { "n/a".into() };
         let agree_rate = |v: f64, th: f64| {
             let e = (v - th).abs() / th;
             if e < 0.05 {
@@ -537,8 +536,8 @@ impl Study for RtStudy {
             claims.push(Claim {
                 statement: format!("RT Table I, (kA)^2/kg = {}: growth rate gamma/sqrt(kg) = {} (theory)", ROWS[r], PAPER_THEORY[r]),
                 paper: format!("{}", PAPER[r]),
-                flip: format!("{} ({:+.1}%); 60x30 {}", f3(g("flip", r)), 100.0 * (g("flip", r) / th - 1.0), f3(fits_of(&conv_json, ROWS[r], "flip", 60))),
-                ppm: format!("{} ({:+.1}%); 60x30 {}", f3(g("ppm", r)), 100.0 * (g("ppm", r) / th - 1.0), f3(fits_of(&conv_json, ROWS[r], "ppm", 60))),
+                flip: format!("{} ({:+.1}%); 60x30 {}", fixed(g("flip", r), 3), 100.0 * (g("flip", r) / th - 1.0), fixed(fits_of(&conv_json, ROWS[r], "flip", 60), 3)),
+                ppm: format!("{} ({:+.1}%); 60x30 {}", fixed(g("ppm", r), 3), 100.0 * (g("ppm", r) / th - 1.0), fixed(fits_of(&conv_json, ROWS[r], "ppm", 60), 3)),
                 agree: agree_rate(g("flip", r), th),
                 note: "Low at 30 x 15, converging at first order with refinement (table1_convergence): the sharp interface and its vortex sheet on a grid with continuous velocity.".into(),
             });
@@ -547,26 +546,26 @@ impl Study for RtStudy {
         claims.push(Claim {
             statement: "RT Table I, (kA)^2/kg = 0.60: growth rate 0.0852 (theory with k')".into(),
             paper: "0.098".into(),
-            flip: format!("{} (k' theory here {})", f3(g("flip", 2)), f3(th3)),
-            ppm: f3(g("ppm", 2)),
+            flip: format!("{} (k' theory here {})", fixed(g("flip", 2), 3), fixed(th3, 3)),
+            ppm: fixed(g("ppm", 2), 3),
             agree: Agreement::No,
             note: format!(
                 "FLIP grows {:.1}x faster than the k' theory; PPM and the exact-inverse FLIP ({}) hardly grow. The lumped inverse's smoothing of the field increments weakens the tension.",
                 g("flip", 2) / th3,
-                f3(g("exact", 2))
+                fixed(g("exact", 2), 3)
             ),
         });
         claims.push(Claim {
             statement: "RT Table I, (kA)^2/kg = 0.62: zero growth in theory, finite growth computed".into(),
             paper: "0.072".into(),
-            flip: f3(g("flip", 3)),
-            ppm: f3(g("ppm", 3)),
+            flip: fixed(g("flip", 3), 3),
+            ppm: fixed(g("ppm", 3), 3),
             agree: Agreement::Partly,
             note: format!(
                 "FLIP shows the paper's spurious growth, {:.1}x larger; row 2/row 4 = {:.2}. PPM is stable; the exact inverse gives {}.",
                 g("flip", 3) / PAPER[3],
                 g("flip", 1) / g("flip", 3),
-                f3(g("exact", 3))
+                fixed(g("exact", 3), 3)
             ),
         });
         claims.push(Claim {
@@ -626,11 +625,17 @@ impl Study for RtStudy {
             "| (kA)^2/kg | theory (k) | theory (k') | paper | FLIP | PPM | Lagrangean mesh, no remap | FLIP, exact inverse |\n|---|---|---|---|---|---|---|---|\n",
         );
         for (r, &f) in ROWS.iter().enumerate() {
-            let cell = |v: &str| if variants.contains(&v) { format!("{} ({})", f3(g(v, r)), f3(gk(v, r))) } else { "(full run)".into() };
+            let cell = |v: &str| {
+                if variants.contains(&v) {
+                    format!("{} ({})", fixed(g(v, r), 3), fixed(gk(v, r), 3))
+                } else {
+                    "(full run)".into()
+                }
+            };
             table_md.push_str(&format!(
                 "| {f} | {} | {} | {} | {} | {} | {} | {} |\n",
-                f3(theory_k(f)),
-                f3(theory_kp(f, ny0)),
+                fixed(theory_k(f), 3),
+                fixed(theory_kp(f, ny0), 3),
                 PAPER[r],
                 cell("flip"),
                 cell("ppm"),
@@ -641,11 +646,12 @@ impl Study for RtStudy {
         let mut conv_md = String::from("| (kA)^2/kg | mesh | theory (k') | FLIP | PPM |\n|---|---|---|---|---|\n");
         for &f in ROWS.iter().take(2) {
             for &n in &resolutions {
-                let rate = |m: &str| format!("{} ({})", f3(fits_of(&conv_json, f, m, n)), f3(fits_of_kinetic(&conv_json, f, m, n)));
+                let rate =
+                    |m: &str| format!("{} ({})", fixed(fits_of(&conv_json, f, m, n), 3), fixed(fits_of_kinetic(&conv_json, f, m, n), 3));
                 conv_md.push_str(&format!(
                     "| {f} | {n} x {} | {} | {} | {} |\n",
                     n / 2,
-                    f3(theory_kp(f, n / 2)),
+                    fixed(theory_kp(f, n / 2), 3),
                     rate("flip"),
                     rate("ppm")
                 ));
@@ -731,8 +737,8 @@ impl Study for RtStudy {
             g("flip", 1) / g("flip", 3),
             g("ppm", 2),
             g("ppm", 3),
-            f3(g_opt(&fits, "exact", 2)),
-            f3(g_opt(&fits, "exact", 3)),
+            fixed(g_opt(&fits, "exact", 2), 3),
+            fixed(g_opt(&fits, "exact", 3), 3),
             g("lag", 2),
             g("lag", 3),
             g0,
