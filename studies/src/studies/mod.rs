@@ -18,7 +18,7 @@ static STUDIES: &[&dyn Entry] = &[
     &Legacy(eddy::Eddy),
     &Typed(stiff::Stiff),
     &Legacy(diffusion::Diffusion),
-    &Legacy(galilean::Galilean),
+    &Typed(galilean::Galilean),
     &Typed(work_precision::WorkPrecision),
 ];
 

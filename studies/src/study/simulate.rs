@@ -46,6 +46,8 @@ pub struct Snapshot {
     pub az: Vec<f64>,
     /// The particles, for a particle back end.
     pub particles: Option<ParticleArrays>,
+    /// The scene's error metrics at this time (e.g. the field loop's `az_l1_rel`).
+    pub metrics: Vec<(String, f64)>,
 }
 
 impl Snapshot {
@@ -66,7 +68,13 @@ impl Snapshot {
                 BackendArrays::Particles(p) => Some(*p),
                 BackendArrays::Grid => None,
             },
+            metrics: sim.scene.metrics(&sim.probe()),
         }
+    }
+
+    /// A scene metric at this time.
+    pub fn metric(&self, name: &str) -> Option<f64> {
+        self.metrics.iter().find(|(k, _)| k == name).map(|(_, v)| *v)
     }
 }
 

@@ -1,0 +1,588 @@
+//! The galilean REPORT.md section, its claims and its data tables.
+
+use super::analysis::{max_over, min_over, EddyFinding, Findings, Ladders, LoopFinding, Rung, Slope, Sweep};
+
+use super::plan::{Method, COURANT, OMEGA_R};
+use crate::study::format::measured;
+use crate::study::{signed_pct, Agreement, Claim, Section, Table};
+
+/// A difference as the report prints it: "0", "3.4e-10" below 1e-3, else three decimals.
+fn e2(x: f64) -> String {
+    if !x.is_finite() {
+        "n/a".into()
+    } else if x == 0.0 {
+        "0".into()
+    } else if x.abs() < 1e-3 {
+        format!("{x:.1e}")
+    } else {
+        format!("{x:.3}")
+    }
+}
+
+/// |x| in percent.
+fn apct(x: f64) -> String {
+    if x.is_finite() {
+        format!("{:.1}%", 100.0 * x.abs())
+    } else {
+        "n/a".into()
+    }
+}
+
+/// The report of the findings.
+pub fn report(f: &Findings) -> Section {
+    let markdown = [eddy_fixed(f), eddy_own(f), ladders(f), field_loop(f), data()].concat();
+    Section {
+        markdown,
+        claims: claims(f),
+        tables: vec![
+            ("eddy_runs".into(), eddy_csv(&f.fixed)),
+            ("eddy_runs_courant".into(), eddy_csv(&f.own)),
+            ("field_loop_runs".into(), loop_csv(f)),
+            ("ladders".into(), ladder_csv(&f.ladders)),
+        ],
+    }
+}
+
+fn eddy_table(sweep: &Sweep) -> String {
+    let header = [
+        "method",
+        "U / (omega R)",
+        "frame diff. B",
+        "vorticity",
+        "delta A_z",
+        "at t/2: B",
+        "B vs largest U",
+        "symmetry vort.",
+        "symmetry B",
+        "symmetry vort. at t/2",
+        "peak heating",
+        "vs U = 0",
+        "peak time",
+        "steps",
+    ];
+    let mut t = Table::new(header);
+    for m in Method::ALL {
+        for r in sweep.of(m) {
+            let w = &r.row;
+            t = t.row([
+                m.title().to_string(),
+                format!("{:.3}", r.ratio),
+                e2(w.fd_end[1]),
+                e2(w.fd_end[0]),
+                e2(w.fd_end[2]),
+                e2(w.fd_half[1]),
+                e2(w.fd_top[1]),
+                e2(w.sym_end[0]),
+                e2(w.sym_end[1]),
+                e2(w.sym_half[0]),
+                format!("{:.3e}", w.peak),
+                signed_pct(r.peak_rel),
+                format!("{:.2}", w.peak_time),
+                w.steps.to_string(),
+            ]);
+        }
+    }
+    t.markdown()
+}
+
+/// Smallest and largest frame difference in B of the moving runs against the largest-U run
+/// (the moving runs but the largest).
+fn top_range(v: &[EddyFinding]) -> (f64, f64) {
+    let mid = v.iter().skip(1).take(v.len().saturating_sub(2)).map(|r| r.row.fd_top[1]);
+    (mid.clone().fold(f64::INFINITY, f64::min), mid.fold(0.0, f64::max))
+}
+
+fn eddy_fixed(f: &Findings) -> String {
+    let (fl, pp) = (&f.fixed.flip, &f.fixed.ppm);
+    let last = fl.len() - 1;
+    let (top_f_lo, top_f_hi) = top_range(fl);
+    let (top_p_lo, top_p_hi) = top_range(pp);
+    let fd_b = |r: &EddyFinding| r.row.fd_end[1];
+    let odd_one = if top_f_hi < 0.5 * min_over(fl, fd_b) {
+        " So FLIP's moving runs agree with one another far better than with the stationary run: the stationary run is the odd one \
+         (its particles outside the eddy never cross cells and it keeps the exact pi symmetry), and the moving runs approach \
+         a common solution as U grows."
+    } else {
+        ""
+    };
+    format!(
+        "**Eddy.** `eddy.toml` (Re = 25000, Rm = 125, A/a = 1e-3) on {n} x {n} cells to t = {t} ({rev} revolution), FLIP and \
+         PPM, frame velocity U along y at U / (omega R) = {ratios} (omega R = {OMEGA_R:.4}; each U moved to carry the eddy an even \
+         number of cells by t = {t}, so the frame comparison needs no interpolation). One fixed step dt = {dt:.5} for every U: \
+         material Courant number {c_max:.2} at the largest U and {c0:.2} at U = 0, so that the runs differ only by the frame. \
+         Frame difference: the relative L2 difference between the U = 0 run and the moving run shifted back by U t, of the \
+         vorticity, the in-plane B and delta A_z = A_z - A_z(0); symmetry error: ||f - R_pi f|| / ||f|| about the moving centre \
+         (the scene's metric, at t = {t}); peak heating: the largest Ohmic heating rate of the run (Eq. 42) against U = 0.\n\n\
+         ![eddy sweep](eddy_sweep.png)\n\n{table}\n\
+         FLIP's frame differences at the largest U are {} (B) and {} (vorticity) against PPM's {} and {}; FLIP's peak heating \
+         changes by at most {} over the sweep, PPM's by {}. Against U = 0, FLIP's difference in B lies between {} and \
+         {} for every U > 0 (PPM's: {} to {}); against the largest-U run, FLIP's other moving runs differ \
+         by {} to {} (PPM's by {} to {}).{odd_one} FLIP's differences are not zero: its moving-frame runs carry grid-scale \
+         vorticity noise from particles crossing cells (symmetry error {} at the largest U), which the eddy's shear layers amplify \
+         (the `eddy` study's mesh table shows how it changes with the mesh).\n\n",
+        e2(fl[last].row.fd_end[1]),
+        e2(fl[last].row.fd_end[0]),
+        e2(pp[last].row.fd_end[1]),
+        e2(pp[last].row.fd_end[0]),
+        apct(max_over(fl, |r| r.peak_rel)),
+        apct(max_over(pp, |r| r.peak_rel)),
+        e2(min_over(fl, fd_b)),
+        e2(max_over(fl, fd_b)),
+        e2(min_over(pp, fd_b)),
+        e2(max_over(pp, fd_b)),
+        e2(top_f_lo),
+        e2(top_f_hi),
+        e2(top_p_lo),
+        e2(top_p_hi),
+        e2(fl[last].row.sym_end[0]),
+        n = f.n,
+        t = f.t_end,
+        rev = f.revolutions,
+        ratios = f.frames.iter().map(|u| format!("{:.3}", u / OMEGA_R)).collect::<Vec<_>>().join(", "),
+        dt = f.dt,
+        c_max = f.courant_at_max_u,
+        c0 = f.courant_at_u0,
+        table = eddy_table(&f.fixed),
+    )
+}
+
+fn eddy_own(f: &Findings) -> String {
+    let (fl, pp, cf, cp) = (&f.fixed.flip, &f.fixed.ppm, &f.own.flip, &f.own.ppm);
+    let fd_b = |r: &EddyFinding| r.row.fd_end[1];
+    let sym = |r: &EddyFinding| r.row.sym_end[0];
+    let peak = |r: &EddyFinding| r.peak_rel;
+    let runs = 2 * (fl.len() + cf.len());
+    let at_end = [fl, pp, cf, cp].iter().flat_map(|v| v.iter()).filter(|r| (r.row.peak_time - f.t_end).abs() < 1e-6).count();
+    let peak_note = if at_end > 0 {
+        format!(
+            " In {at_end} of the {runs} eddy runs the heating is still rising at t = {}, so their peak heating is the final value.",
+            f.t_end
+        )
+    } else {
+        String::new()
+    };
+    format!(
+        "**The same sweep with each run's own step** (material Courant number {COURANT} at its own largest speed, as a user \
+         would run it; the largest-U run has nearly the step of the sweep above):\n\n\
+         ![eddy sweep, own steps](eddy_sweep_courant.png)\n\n{}\n\
+         With its own, longer steps FLIP's frame differences against U = 0 are {} to {} (B; fixed step: {} to \
+         {}), its symmetry error {} to {} (fixed step: {} to {}) and its peak heating within \
+         {} of U = 0 (fixed step: {}); PPM's: {} to {}, {} to {}, {}. The U = 0 runs of the \
+         two sweeps differ by their step ({} against {} steps), and that alone changes FLIP's peak heating \
+         by {} (PPM's by {}).{peak_note}\n\n",
+        eddy_table(&f.own),
+        e2(min_over(cf, fd_b)),
+        e2(max_over(cf, fd_b)),
+        e2(min_over(fl, fd_b)),
+        e2(max_over(fl, fd_b)),
+        e2(min_over(cf, sym)),
+        e2(max_over(cf, sym)),
+        e2(min_over(fl, sym)),
+        e2(max_over(fl, sym)),
+        apct(max_over(cf, peak)),
+        apct(max_over(fl, peak)),
+        e2(min_over(cp, fd_b)),
+        e2(max_over(cp, fd_b)),
+        e2(min_over(cp, sym)),
+        e2(max_over(cp, sym)),
+        apct(max_over(cp, peak)),
+        cf[0].row.steps,
+        fl[0].row.steps,
+        signed_pct(cf[0].row.peak / fl[0].row.peak - 1.0),
+        signed_pct(cp[0].row.peak / pp[0].row.peak - 1.0),
+    )
+}
+
+fn loop_table(f: &Findings) -> String {
+    let header = [
+        "method",
+        "speed / default",
+        "E / E_an at t = 0",
+        "at t_m",
+        "mean over last crossing [min, max]",
+        "at t_end (commensurate)",
+        "E(t_end)/E(0) (grid vs own start, commensurate)",
+        "A_z L1 at t_m",
+        "A_z L1 at t_end (commensurate)",
+        "steps",
+    ];
+    let mut t = Table::new(header);
+    for m in Method::ALL {
+        for r in f.loops(m) {
+            t = t.row([
+                m.title().to_string(),
+                r.ratio.to_string(),
+                format!("{:.4}", r.start),
+                format!("{:.4}", r.measure),
+                format!("{:.4} [{:.4}, {:.4}]", r.window.mean, r.window.min, r.window.max),
+                format!("{:.4}", r.end),
+                format!("{:.4}", r.kept),
+                e2(r.az_l1_measure),
+                e2(r.az_l1),
+                r.steps.to_string(),
+            ]);
+        }
+    }
+    t.markdown()
+}
+
+fn field_loop(f: &Findings) -> String {
+    let off = f.loop_flip.iter().filter(|r| r.ratio > 0.0).map(|r| r.off_cells).fold(f64::INFINITY, f64::min);
+    format!(
+        "**Field loop.** `field_loop.toml` on {lx} x {ly} cells, speed {speeds} times the default sqrt 5 (direction \
+         26.57 degrees), one fixed step dt = {dt:.5} for every speed (Courant 0.5 at the largest), landing on t_m = {tm} and \
+         t_end = {lt}. Changed on purpose (issue 11 item 2): the headline is measured at t_m = {tm}, when the loop has not moved \
+         a whole number of cells at any swept speed (at least {off:.2} cell from it in x and in y; a test checks this for every \
+         speed of both plans), and as the time mean and band over the last cell crossing before t_m (the time in which the \
+         loop moves one cell in y and two in x, after which FLIP's particles are back at their offsets; at rest the slowest \
+         speed's window); and every energy is a fraction of the analytic loop energy amplitude^2 pi R^2 / 2 = {e:.6e} \
+         (SPEC 4), not of the run's own t = 0 grid energy. At t_end = {lt} the loop has moved a whole number of cells at every \
+         speed: those values stand beside, named commensurate (the legacy measure E(t_end)/E(0) among them). At speed 0 \
+         almost nothing moves (the loop's magnetic pressure is 1e-6 of the gas pressure): the numbers there are the initial \
+         state's (its distance from 1 is the start's smoothing of the loop, the same for every speed).\n\n\
+         ![field loop sweep](field_loop_sweep.png)\n\n{table}\n\
+         ![error against run time](error_vs_wall_time.png)\n\n",
+        lx = f.loop_mesh[0],
+        ly = f.loop_mesh[1],
+        lt = f.loop_t,
+        tm = f.loop_t_measure,
+        e = f.loop_energy,
+        speeds = f.loop_speeds.iter().map(|s| format!("{s}")).collect::<Vec<_>>().join(", "),
+        dt = f.loop_dt,
+        table = loop_table(f),
+    )
+}
+
+fn slope_text(s: &Option<Slope>) -> String {
+    s.map_or("n/a (fewer than 3 rungs)".into(), |s| measured(s.value, s.se))
+}
+
+fn rung_table(rungs: &[&Rung]) -> String {
+    let mut t = Table::new([
+        "method",
+        "cells",
+        "ppc",
+        "U / (omega R)",
+        "frame diff. B",
+        "vorticity",
+        "delta A_z",
+        "at t/2: B",
+        "symmetry vort.",
+        "peak heating vs U = 0",
+    ]);
+    for r in rungs {
+        t = t.row([
+            r.method.title().to_string(),
+            format!("{0} x {0}", r.n),
+            if r.method == Method::Flip { r.ppc.to_string() } else { "-".into() },
+            format!("{:.3}", r.ratio),
+            e2(r.fd[1]),
+            e2(r.fd[0]),
+            e2(r.fd[2]),
+            e2(r.fd_half[1]),
+            e2(r.sym[0]),
+            signed_pct(r.peak_rel),
+        ]);
+    }
+    t.markdown()
+}
+
+/// Where FLIP's frame difference in B is below PPM's: on each mesh, and at each ppc against
+/// PPM on the same mesh.
+fn below_ppm(l: &Ladders) -> (String, String) {
+    let mesh: Vec<String> = l
+        .mesh_flip
+        .iter()
+        .filter_map(|f| l.mesh_ppm.iter().find(|p| p.n == f.n).map(|p| (f, p)))
+        .map(|(f, p)| {
+            format!(
+                "{0} x {0}: FLIP {1} vs PPM {2} ({3})",
+                f.n,
+                e2(f.fd[1]),
+                e2(p.fd[1]),
+                if f.fd[1] < p.fd[1] { "below" } else { "not below" }
+            )
+        })
+        .collect();
+    let ppc: Vec<String> = match &l.ppm_same_mesh {
+        Some(p) => l
+            .ppc
+            .iter()
+            .map(|f| format!("{} ppc: {} ({})", f.ppc, e2(f.fd[1]), if f.fd[1] < p.fd[1] { "below" } else { "not below" }))
+            .collect(),
+        None => Vec::new(),
+    };
+    (mesh.join("; "), ppc.join("; "))
+}
+
+fn ladders(f: &Findings) -> String {
+    let l = &f.ladders;
+    let (mesh, ppc) = below_ppm(l);
+    let ppm = l.ppm_same_mesh.as_ref().map_or("n/a".into(), |p| e2(p.fd[1]));
+    let ppc_rungs: Vec<&Rung> = l.ppc.iter().chain(l.ppm_same_mesh.iter()).collect();
+    let mesh_rungs: Vec<&Rung> = l.mesh_flip.iter().chain(l.mesh_ppm.iter()).collect();
+    format!(
+        "**Converged yardsticks (issue 11 item 5).** Is FLIP's frame difference particle noise that more particles remove, and \
+         does it fall below PPM's? Each rung is a stationary and a moving run (U the even-cell frame nearest omega R) to t = {t} \
+         with one step (Courant 0.5 at U + omega R); the frame difference is measured at t = {t} and t/2, where the frame has \
+         carried the eddy a whole (even) number of cells: the shift back is then exact, with no interpolation to smooth either \
+         method (outside the eddy the flow is uniform, so FLIP's particle offsets there change nothing; the eddy's own particles \
+         rotate and do not return to their offsets). Exponents are least-squares slopes in log-log with their standard errors; \
+         a slope not at least twice its error is a bound.\n\n\
+         ![frame difference against ppc](frame_difference_ppc.png) ![frame difference against the mesh](frame_difference_mesh.png)\n\n\
+         Particles per cell on {n} x {n} (PPM on the same mesh: {ppm}):\n\n{ppc_table}\n\
+         FLIP's frame difference of B against ppc: exponent {s_b} (vorticity: {s_w}); the noise of a particle sum would give \
+         -1/2. Against PPM on the same mesh: {ppc}.\n\n\
+         Meshes (FLIP with 9 particles per cell):\n\n{mesh_table}\n\
+         Exponent against the cells per side: FLIP {m_f} (vorticity {m_fw}), PPM {m_p} (vorticity {m_pw}). FLIP against PPM: \
+         {mesh}.\n\n",
+        t = l.t_end,
+        n = f.n,
+        ppc_table = rung_table(&ppc_rungs),
+        mesh_table = rung_table(&mesh_rungs),
+        s_b = slope_text(&l.ppc_slope[0]),
+        s_w = slope_text(&l.ppc_slope[1]),
+        m_f = slope_text(&l.mesh_slope_flip[0]),
+        m_fw = slope_text(&l.mesh_slope_flip[1]),
+        m_p = slope_text(&l.mesh_slope_ppm[0]),
+        m_pw = slope_text(&l.mesh_slope_ppm[1]),
+    )
+}
+
+fn data() -> String {
+    "Data: `eddy_runs.csv`, `eddy_runs_courant.csv`, `field_loop_runs.csv`, `ladders.csv`, and each figure's data beside it \
+     (`eddy_sweep.csv`, `eddy_sweep_courant.csv`, `field_loop_sweep.csv`, `frame_difference_ppc.csv`, `frame_difference_mesh.csv`, \
+     `error_vs_wall_time.csv`: the wall time of each run, a measurement of this machine, not a finding).\n"
+        .into()
+}
+
+/// Every rung of the ladders (method 0 = FLIP, 1 = PPM).
+fn ladder_csv(l: &Ladders) -> Table {
+    let header = [
+        "method_0flip_1ppm",
+        "n",
+        "ppc",
+        "U_over_omegaR",
+        "fd_vorticity",
+        "fd_b",
+        "fd_delta_az",
+        "fd_half_b",
+        "symmetry_vorticity",
+        "symmetry_b",
+        "peak_rel",
+    ];
+    let mut t = Table::new(header);
+    for r in l.ppc.iter().chain(l.mesh_flip.iter().filter(|r| r.n != l.ppc.first().map_or(0, |p| p.n))).chain(&l.mesh_ppm) {
+        t = t.numbers(&[
+            r.method as usize as f64,
+            r.n as f64,
+            r.ppc as f64,
+            r.ratio,
+            r.fd[0],
+            r.fd[1],
+            r.fd[2],
+            r.fd_half[1],
+            r.sym[0],
+            r.sym[1],
+            r.peak_rel,
+        ]);
+    }
+    t
+}
+
+/// Every eddy row of a sweep, FLIP then PPM (method 0 = FLIP, 1 = PPM).
+fn eddy_csv(sweep: &Sweep) -> Table {
+    let header = [
+        "method_0flip_1ppm",
+        "U",
+        "U_over_omegaR",
+        "frame_diff_half_vorticity",
+        "frame_diff_half_b",
+        "frame_diff_half_delta_az",
+        "frame_diff_end_vorticity",
+        "frame_diff_end_b",
+        "frame_diff_end_delta_az",
+        "frame_diff_vs_largest_U_vorticity",
+        "frame_diff_vs_largest_U_b",
+        "frame_diff_vs_largest_U_delta_az",
+        "symmetry_half_vorticity",
+        "symmetry_half_b",
+        "symmetry_end_vorticity",
+        "symmetry_end_b",
+        "ohmic_peak",
+        "ohmic_peak_time",
+        "ohmic_peak_rel_diff",
+        "ohmic_total",
+        "ohmic_total_rel_diff",
+        "e_mag_final_over_initial",
+        "steps",
+    ];
+    let mut t = Table::new(header);
+    for (k, m) in Method::ALL.into_iter().enumerate() {
+        for r in sweep.of(m) {
+            let w = &r.row;
+            let mut v = vec![k as f64, w.u, r.ratio];
+            v.extend(w.fd_half.iter().chain(&w.fd_end).chain(&w.fd_top).chain(&w.sym_half).chain(&w.sym_end));
+            v.extend([w.peak, w.peak_time, r.peak_rel, w.total, r.total_rel, w.e_mag_ratio, w.steps]);
+            t = t.numbers(&v);
+        }
+    }
+    t
+}
+
+fn loop_csv(f: &Findings) -> Table {
+    let header = [
+        "method_0flip_1ppm",
+        "speed",
+        "speed_over_default",
+        "e_start_over_analytic",
+        "e_measure_over_analytic",
+        "e_window_mean_over_analytic",
+        "e_window_min_over_analytic",
+        "e_window_max_over_analytic",
+        "e_end_over_analytic_commensurate",
+        "e_mag_fraction_kept_commensurate",
+        "az_l1_rel_measure",
+        "az_l1_rel_end_commensurate",
+        "off_cells_measure",
+        "steps",
+    ];
+    let mut t = Table::new(header);
+    for (k, m) in Method::ALL.into_iter().enumerate() {
+        for r in f.loops(m) {
+            let w = &r.window;
+            t = t.numbers(&[
+                k as f64,
+                r.speed,
+                r.ratio,
+                r.start,
+                r.measure,
+                w.mean,
+                w.min,
+                w.max,
+                r.end,
+                r.kept,
+                r.az_l1_measure,
+                r.az_l1,
+                r.off_cells,
+                r.steps,
+            ]);
+        }
+    }
+    t
+}
+
+/// The agreement of "FLIP is unaffected by the frame": yes when FLIP's frame difference in B
+/// at the finest rung of both ladders is below 0.1; partly when it is below PPM's on every
+/// mesh and at the largest U, with peak heating within 10%; no otherwise.
+fn invariance_agreement(f: &Findings) -> Agreement {
+    let l = &f.ladders;
+    let (fl, pp) = (&f.fixed.flip, &f.fixed.ppm);
+    let last = fl.len() - 1;
+    let finest = [l.ppc.last(), l.mesh_flip.last()].iter().flatten().map(|r| r.fd[1]).fold(f64::INFINITY, f64::min);
+    let below_every_mesh = l.mesh_flip.iter().all(|a| l.mesh_ppm.iter().find(|b| b.n == a.n).is_some_and(|b| a.fd[1] < b.fd[1]));
+    if finest < 0.1 {
+        Agreement::Yes
+    } else if below_every_mesh && fl[last].row.fd_end[1] < pp[last].row.fd_end[1] && fl[last].peak_rel.abs() < 0.1 {
+        Agreement::Partly
+    } else {
+        Agreement::No
+    }
+}
+
+/// A falling exponent (slope + 2 se < 0) agrees, a rising one does not, a bound is partly.
+fn falls(s: &Option<Slope>) -> Agreement {
+    match s {
+        Some(s) if s.value + 2.0 * s.se < 0.0 => Agreement::Yes,
+        Some(s) if s.value - 2.0 * s.se > 0.0 => Agreement::No,
+        _ => Agreement::Partly,
+    }
+}
+
+fn loop_claim(f: &Findings) -> Claim {
+    let (lf, lp) = (&f.loop_flip, &f.loop_ppm);
+    let nl = lf.len() - 1;
+    let default_idx = f.loop_speeds.iter().position(|&m| (m - 1.0).abs() < 1e-9).unwrap_or(0);
+    let text = |v: &[LoopFinding]| {
+        let (a, b, c) = (&v[0], &v[default_idx], &v[nl]);
+        format!(
+            "{:.4} / {:.4} / {:.4} (band over the last crossing at 3x [{:.4}, {:.4}]; commensurate t_end {:.4} / {:.4} / {:.4}); A_z L1 at t_m {} / {} / {}",
+            a.measure, b.measure, c.measure, c.window.min, c.window.max, a.end, b.end, c.end, e2(a.az_l1_measure), e2(b.az_l1_measure), e2(c.az_l1_measure)
+        )
+    };
+    let invariant = (lf[nl].measure - lf[0].measure).abs() < 0.02 && (lf[nl].window.min - lf[0].measure).abs() < 0.02;
+    Claim {
+        statement: "Galilean invariance of advection (field loop, not in the paper): FLIP keeps the loop at any speed".into(),
+        paper: "(Sec. IV.A: Lagrangean particles remove the convective diffusion)".into(),
+        flip: format!("E_mag / analytic at t_m = {} at speed 0 / default / {:.0}x: {}", f.loop_t_measure, f.loop_speeds[nl], text(lf)),
+        ppm: text(lp),
+        agree: if invariant {
+            Agreement::Yes
+        } else if lf[nl].measure > lp[nl].measure {
+            Agreement::Partly
+        } else {
+            Agreement::No
+        },
+        note: format!(
+            "{} x {} cells, one step dt = {:.5} for every speed; t_m not commensurate at any speed, energies against the analytic {:.4e}. \
+             'yes' where FLIP's energy at the largest speed (and its band) is within 0.02 of its energy at rest.",
+            f.loop_mesh[0], f.loop_mesh[1], f.loop_dt, f.loop_energy
+        ),
+    }
+}
+
+fn ppc_claim(f: &Findings) -> Claim {
+    let l = &f.ladders;
+    let values = |v: &[Rung]| v.iter().map(|r| format!("{}: {}", r.ppc, e2(r.fd[1]))).collect::<Vec<_>>().join(", ");
+    let (mesh, _) = below_ppm(l);
+    Claim {
+        statement: "Eddy (Sec. IV.C): FLIP's frame difference is particle noise, falling with more particles per cell".into(),
+        paper: "falls with more particles".into(),
+        flip: format!("frame difference B by ppc on {n} x {n}: {}; exponent {} (vorticity {})", values(&l.ppc), slope_text(&l.ppc_slope[0]), slope_text(&l.ppc_slope[1]), n = f.n),
+        ppm: format!("{n} x {n}: {}; on each mesh: {mesh}", l.ppm_same_mesh.as_ref().map_or("n/a".into(), |p| e2(p.fd[1])), n = f.n),
+        agree: falls(&l.ppc_slope[0]),
+        note: "Least-squares exponent of the frame difference of B against ppc in log-log, with its standard error; 'yes' when it is below zero by more than twice its error.".into(),
+    }
+}
+
+fn claims(f: &Findings) -> Vec<Claim> {
+    let (fl, pp, cf, cp) = (&f.fixed.flip, &f.fixed.ppm, &f.own.flip, &f.own.ppm);
+    let last = fl.len() - 1;
+    let paper_like = f.frames.iter().position(|&u| (u / OMEGA_R - 1.0).abs() < 0.3).unwrap_or(last.min(2));
+    let (u1, ul) = (f.frames[paper_like] / OMEGA_R, f.frames[last] / OMEGA_R);
+    let three = |r: &EddyFinding| format!("{}, {}, {}", e2(r.row.fd_end[1]), e2(r.row.fd_end[0]), signed_pct(r.peak_rel));
+    let sym = |r: &EddyFinding| format!("{}, {}", e2(r.row.sym_end[0]), e2(r.row.sym_end[1]));
+    vec![
+        Claim {
+            statement: "Sec. IV.A / V: FLIP is Galilean invariant: the solution is unaffected by the addition of a constant velocity (eddy)".into(),
+            paper: "unaffected".into(),
+            flip: format!(
+                "U/(omega R) = {u1:.2}: frame difference B {}, vorticity {}, peak heating {}; U/(omega R) = {ul:.2}: {} (own Courant-0.5 steps at {u1:.2}: {})",
+                e2(fl[paper_like].row.fd_end[1]),
+                e2(fl[paper_like].row.fd_end[0]),
+                signed_pct(fl[paper_like].peak_rel),
+                three(&fl[last]),
+                three(&cf[paper_like])
+            ),
+            ppm: format!("{}; {} ({})", three(&pp[paper_like]), three(&pp[last]), three(&cp[paper_like])),
+            agree: invariance_agreement(f),
+            note: format!(
+                "At t = {t} on {n} x {n}, one step dt = {dt:.4} for every U. FLIP's differences are not zero: particles crossing cells in the moving frame carry grid-scale noise (see the symmetry error), which the eddy's shear amplifies. Ladders (frame difference of B near U = omega R): {ladder}. 'yes' when FLIP's difference on the finest rung is below 0.1; 'partly' when it is below PPM's on every mesh and at the largest U with peak heating within 10%.",
+                ladder = below_ppm(&f.ladders).0,
+                t = f.t_end,
+                n = f.n,
+                dt = f.dt
+            ),
+        },
+        Claim {
+            statement: "Sec. IV.C: the moving frame does not break the eddy's pi-rotation symmetry with FLIP; it does with the Eulerian code".into(),
+            paper: "FLIP symmetric; PLUTO loses it".into(),
+            flip: format!("symmetry error (vorticity, B) at U = 0: {}; at U/(omega R) = {u1:.2}: {}; {ul:.2}: {}", sym(&fl[0]), sym(&fl[paper_like]), sym(&fl[last])),
+            ppm: format!("{}; {}; {}", sym(&pp[0]), sym(&pp[paper_like]), sym(&pp[last])),
+            agree: if fl.iter().zip(pp.iter()).skip(1).all(|(a, b)| a.row.sym_end[0] < b.row.sym_end[0]) { Agreement::Partly } else { Agreement::No },
+            note: "Scene metric ||f - R_pi f|| / ||f|| about the moving centre at the end of the run. FLIP's moving runs are not symmetric either; 'partly' where FLIP's error is below PPM's at every U > 0. ".into(),
+        },
+        ppc_claim(f),
+        loop_claim(f),
+    ]
+}
