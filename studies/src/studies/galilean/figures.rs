@@ -4,10 +4,7 @@
 use super::analysis::{EddyFinding, Findings, LoopFinding, Sweep};
 use super::plan::Method;
 use crate::study::Figure;
-use flipmhd::output::figures::{Axes, Series, Style};
-
-/// Floor of the log axes (errors that vanish, e.g. the U = 0 run against itself).
-const FLOOR: f64 = 1e-6;
+use flipmhd::output::figures::{Axis, Dash, LinePlot, Series};
 
 /// Every figure of the report.
 pub fn figures(f: &Findings) -> Vec<Figure> {
@@ -24,14 +21,6 @@ pub fn figures(f: &Findings) -> Vec<Figure> {
         loop_sweep(f),
         cost(f),
     ]
-}
-
-fn floor(v: f64) -> f64 {
-    if v.is_finite() {
-        v.abs().max(FLOOR)
-    } else {
-        f64::NAN
-    }
 }
 
 /// Which runs a measure is drawn for: a difference against a run vanishes at that run.
@@ -68,24 +57,17 @@ fn eddy_sweep(f: &Findings, stem: &str, title: &str, sweep: &Sweep) -> Figure {
                 })
                 .map(|r| (r.ratio, g(r)))
                 .collect();
-            let style = if k == 0 { Style::LinePoints } else { Style::Dashed };
-            series.push((format!("{}_{column}", m.name()), Series::new(format!("{}: {label}", m.title()), pts, style).with_color(color)));
+            let dash = if k == 0 { Dash::Solid } else { Dash::Dashed };
+            series.push((format!("{}_{column}", m.name()), Series::new(format!("{}: {label}", m.title()), pts).dash(dash).color(color)));
         }
     }
     let x_hi = f.frames.last().map_or(4.0, |u| (u / f.omega_r).round()) * 1.05 + 0.05;
-    Figure::line(
-        stem,
-        Axes {
-            title: title.to_string(),
-            x_label: "U / (omega R)".into(),
-            y_label: format!("relative difference at t = {}", f.t_end),
-            x_range: Some((-0.05, x_hi)),
-            // Room above the data for the legend.
-            y_range: Some((0.0, 2.4)),
-            ..Axes::default()
-        },
-        series.iter().map(|(c, s)| (c.as_str(), s.clone())).collect(),
-    )
+    let axes = LinePlot::new(
+        title,
+        Axis::linear("U / (omega R) (dimensionless)").range(-0.05, x_hi),
+        Axis::linear(format!("relative difference at t = {} (dimensionless)", f.t_end)),
+    );
+    Figure::line(stem, axes, series.iter().map(|(c, s)| (c.as_str(), s.clone())).collect())
 }
 
 /// The loop's energy against the analytic one at the non-commensurate t_m (with the band over
@@ -98,48 +80,28 @@ fn loop_sweep(f: &Findings) -> Figure {
         let (name, title) = (m.name(), m.title());
         series.push((
             format!("{name}_measure"),
-            Series::new(format!("{title}: at t_m = {} (not commensurate)", f.loop_t_measure), pts(|r| r.measure), Style::LinePoints)
-                .with_color(k),
+            Series::new(format!("{title}: at t_m = {} (not commensurate)", f.loop_t_measure), pts(|r| r.measure)).color(k),
         ));
         series.push((
             format!("{name}_min"),
-            Series::new(format!("{title}: min over the last crossing"), pts(|r| r.window.min), Style::Points).with_color(k + 2),
+            Series::new(format!("{title}: min over the last crossing"), pts(|r| r.window.min)).dash(Dash::None).color(k + 2),
         ));
         series.push((
             format!("{name}_max"),
-            Series::new(format!("{title}: max over the last crossing"), pts(|r| r.window.max), Style::Points).with_color(k + 4),
+            Series::new(format!("{title}: max over the last crossing"), pts(|r| r.window.max)).dash(Dash::None).color(k + 4),
         ));
         series.push((
             format!("{name}_end"),
-            Series::new(format!("{title}: at t_end = {} (commensurate)", f.loop_t), pts(|r| r.end), Style::Dashed).with_color(k + 6),
+            Series::new(format!("{title}: at t_end = {} (commensurate)", f.loop_t), pts(|r| r.end)).dash(Dash::Dashed).color(k + 6),
         ));
     }
     let lx_hi = f.loop_speeds.last().copied().unwrap_or(3.0) * 1.05 + 0.05;
-    let lo = series.iter().flat_map(|(_, s)| s.points.iter().map(|p| p.1)).filter(|v| v.is_finite()).fold(1.0, f64::min) - 0.05;
-    Figure::line(
-        "field_loop_sweep",
-        Axes {
-            title: format!("Field loop {} x {}: magnetic energy against the advection speed", f.loop_mesh[0], f.loop_mesh[1]),
-            x_label: "speed / default speed (sqrt 5)".into(),
-            y_label: "E_mag / analytic loop energy (amplitude^2 pi R^2 / 2)".into(),
-            x_range: Some((-0.05, lx_hi)),
-            // Room above the data for the legend.
-            y_range: Some((lo, 1.0 + 0.6 * (1.0 - lo))),
-            ..Axes::default()
-        },
-        series.iter().map(|(c, s)| (c.as_str(), s.clone())).collect(),
-    )
-}
-
-/// A log range spanning the drawn values, with room above for the legend.
-fn log_span<'a>(series: impl Iterator<Item = &'a Series>) -> (f64, f64) {
-    let v: Vec<f64> = series.flat_map(|s| s.points.iter().map(|p| p.1)).filter(|v| *v > 0.0 && v.is_finite()).collect();
-    let (lo, hi) = (v.iter().copied().fold(f64::INFINITY, f64::min), v.iter().copied().fold(0.0, f64::max));
-    if lo.is_finite() && hi > 0.0 {
-        (lo / 1.5, hi * 6.0)
-    } else {
-        (1e-3, 10.0)
-    }
+    let axes = LinePlot::new(
+        format!("Field loop {} x {}: magnetic energy against the advection speed", f.loop_mesh[0], f.loop_mesh[1]),
+        Axis::linear("speed / default speed (sqrt 5 code units)").range(-0.05, lx_hi),
+        Axis::linear("E_mag / analytic loop energy amplitude^2 pi R^2 / 2 (dimensionless)"),
+    );
+    Figure::line("field_loop_sweep", axes, series.iter().map(|(c, s)| (c.as_str(), s.clone())).collect())
 }
 
 /// FLIP's frame difference of B against particles per cell, PPM's on the same mesh beside
@@ -148,30 +110,19 @@ fn ladder_ppc(f: &Findings) -> Figure {
     let l = &f.ladders;
     let flip: Vec<(f64, f64)> = l.ppc.iter().map(|r| (r.ppc as f64, r.fd[1])).collect();
     let (lo, hi) = (flip.first().map_or(1.0, |p| p.0), flip.last().map_or(100.0, |p| p.0));
-    let mut series = vec![("flip", Series::new("FLIP: frame difference B", flip.clone(), Style::LinePoints).with_color(0))];
+    let mut series = vec![("flip", Series::new("FLIP: frame difference B", flip.clone()).color(0))];
     if let Some(p) = &l.ppm_same_mesh {
-        series.push(("ppm", Series::new("PPM on the same mesh", vec![(lo, p.fd[1]), (hi, p.fd[1])], Style::Dashed).with_color(1)));
+        series.push(("ppm", Series::new("PPM on the same mesh", vec![(lo, p.fd[1]), (hi, p.fd[1])]).dash(Dash::Dashed).color(1)));
     }
     if let Some(&(x0, y0)) = flip.first() {
-        series.push((
-            "noise",
-            Series::new("ppc^(-1/2) (particle noise)", vec![(x0, y0), (hi, y0 * (hi / x0).powf(-0.5))], Style::Line).with_color(7),
-        ));
+        series.push(("noise", Series::reference("ppc^(-1/2) (particle noise)", vec![(x0, y0), (hi, y0 * (hi / x0).powf(-0.5))])));
     }
-    let y = log_span(series.iter().map(|(_, s)| s));
-    Figure::line(
-        "frame_difference_ppc",
-        Axes {
-            title: format!("Eddy {0} x {0}, U near omega R, t = {1}: frame difference against particles per cell", f.n, l.t_end),
-            x_label: "particles per cell".into(),
-            y_label: "frame difference of B (relative L2)".into(),
-            log_x: true,
-            log_y: true,
-            x_range: Some((lo * 0.8, hi * 1.25)),
-            y_range: Some(y),
-        },
-        series,
-    )
+    let axes = LinePlot::new(
+        format!("Eddy {0} x {0}, U near omega R, t = {1}: frame difference against particles per cell", f.n, l.t_end),
+        Axis::log("particles per cell (count)").range(lo * 0.8, hi * 1.25),
+        Axis::log("frame difference of B (relative L2, dimensionless)"),
+    );
+    Figure::line("frame_difference_ppc", axes, series)
 }
 
 /// Both methods' frame difference of B against the mesh.
@@ -181,23 +132,15 @@ fn ladder_mesh(f: &Findings) -> Figure {
     let ns: Vec<f64> = l.mesh_flip.iter().chain(&l.mesh_ppm).map(|r| r.n as f64).collect();
     let (lo, hi) = (ns.iter().copied().fold(f64::INFINITY, f64::min), ns.iter().copied().fold(0.0, f64::max));
     let series = vec![
-        ("flip", Series::new("FLIP (9 particles per cell)", pts(&l.mesh_flip), Style::LinePoints).with_color(0)),
-        ("ppm", Series::new("PPM", pts(&l.mesh_ppm), Style::Dashed).with_color(1)),
+        ("flip", Series::new("FLIP (9 particles per cell)", pts(&l.mesh_flip)).color(0)),
+        ("ppm", Series::new("PPM", pts(&l.mesh_ppm)).dash(Dash::Dashed).color(1)),
     ];
-    let y = log_span(series.iter().map(|(_, s)| s));
-    Figure::line(
-        "frame_difference_mesh",
-        Axes {
-            title: format!("Eddy, U near omega R, t = {}: frame difference against the mesh", l.t_end),
-            x_label: "cells per side (n x n)".into(),
-            y_label: "frame difference of B (relative L2)".into(),
-            log_x: true,
-            log_y: true,
-            x_range: Some((lo * 0.8, hi * 1.25)),
-            y_range: Some(y),
-        },
-        series,
-    )
+    let axes = LinePlot::new(
+        format!("Eddy, U near omega R, t = {}: frame difference against the mesh", l.t_end),
+        Axis::log("cells per side (mesh n x n)").range(lo * 0.8, hi * 1.25),
+        Axis::log("frame difference of B (relative L2, dimensionless)"),
+    );
+    Figure::line("frame_difference_mesh", axes, series)
 }
 
 /// Error against the wall time of each run (a measurement of this machine).
@@ -205,28 +148,18 @@ fn cost(f: &Findings) -> Figure {
     let mut series = Vec::new();
     for (k, m) in Method::ALL.into_iter().enumerate() {
         let wall = &f.fixed.wall_s[k];
-        let e: Vec<(f64, f64)> = f.fixed.of(m).iter().zip(wall).skip(1).map(|(r, &w)| (w, floor(r.row.fd_end[1]))).collect();
-        let l: Vec<(f64, f64)> = f.loops(m).iter().skip(1).map(|r| (r.wall_s, floor(r.az_l1))).collect();
-        series.push((
-            format!("{}_eddy", m.name()),
-            Series::new(format!("{}: eddy frame difference B (U > 0)", m.title()), e, Style::Points).with_color(k),
-        ));
+        let e: Vec<(f64, f64)> = f.fixed.of(m).iter().zip(wall).skip(1).map(|(r, &w)| (w, r.row.fd_end[1])).collect();
+        let l: Vec<(f64, f64)> = f.loops(m).iter().skip(1).map(|r| (r.wall_s, r.az_l1)).collect();
+        series.push((format!("{}_eddy", m.name()), Series::points(format!("{}: eddy frame difference B (U > 0)", m.title()), e).color(k)));
         series.push((
             format!("{}_loop", m.name()),
-            Series::new(format!("{}: field loop A_z L1 error (speed > 0)", m.title()), l, Style::Points).with_color(k + 2),
+            Series::points(format!("{}: field loop A_z L1 error (speed > 0)", m.title()), l).color(k + 2),
         ));
     }
-    Figure::line(
-        "error_vs_wall_time",
-        Axes {
-            title: "Error against run time (each point one run of the sweeps)".into(),
-            x_label: "wall time of the run (s)".into(),
-            y_label: "error".into(),
-            log_x: true,
-            log_y: true,
-            y_range: Some((1e-3, 1e3)),
-            ..Axes::default()
-        },
-        series.iter().map(|(c, s)| (c.as_str(), s.clone())).collect(),
-    )
+    let axes = LinePlot::new(
+        "Error against run time (each point one run of the sweeps)",
+        Axis::log("wall time of the run (s)"),
+        Axis::log("relative error (dimensionless)"),
+    );
+    Figure::line("error_vs_wall_time", axes, series.iter().map(|(c, s)| (c.as_str(), s.clone())).collect())
 }
