@@ -18,7 +18,8 @@ fn rt_quick_table1_and_energy() {
     let _ = std::fs::remove_dir_all(&out);
     let study = flipmhd_studies::studies::find("rt").expect("rt study registered");
     assert!(study.paper());
-    let s = execute(study, &Context { quick: true, out: out.clone(), progress: false }).expect("rt study runs").summary;
+    let report = execute(study, &Context { quick: true, out: out.clone(), progress: false }).expect("rt study runs");
+    let s = &report.summary["findings"];
     let table = s["table1"].as_array().expect("table1");
     let flip = |r: usize| num(&table[r]["flip"]["enstrophy"]);
     let ppm = |r: usize| num(&table[r]["ppm"]["enstrophy"]);
@@ -27,7 +28,7 @@ fn rt_quick_table1_and_energy() {
     for r in 0..2 {
         let theory = num(&table[r]["theory_k"]);
         assert!((flip(r) / theory - 1.0).abs() < 0.15, "row {r}: FLIP {} theory {theory}", flip(r));
-        let ratio = num(&s["resolution_error_ratio_30_to_60"][format!("flip_row{}", r + 1)]);
+        let ratio = num(&s["error_ratio_30_to_60"][format!("flip_row{}", r + 1)]);
         assert!(ratio < 0.65, "row {r}: error ratio {ratio}");
     }
     // Growth ordered by field strength.
@@ -41,10 +42,10 @@ fn rt_quick_table1_and_energy() {
     assert!(ppm(2) < 0.05 && ppm(3) < 0.05, "PPM rows 3-4: {} {}", ppm(2), ppm(3));
     // Energy: |E_tot - E_tot(0)| below 1% of the magnetic-energy change for 1 <= t <= 5
     // (earlier the magnetic-energy change is too small to divide by).
-    let e = num(&s["energy_error_max_t1_5"]["flip"]);
+    let e = num(&s["energy"]["max_t1_5"][0]);
     assert!(e < 0.01, "FLIP energy error {e}");
     // Fig. 8: the same 9 particles in every cell of the Lagrangean mesh.
-    assert_eq!(s["lagrangean_particles_per_cell_kat2_8"], serde_json::json!([9, 9]));
+    assert_eq!(s["figures"]["lagrangean_ppc"], serde_json::json!([9, 9]));
     for f in [
         "table1.csv",
         "table1_convergence.png",

@@ -14,7 +14,7 @@ use crate::study::{Entry, Legacy, Typed};
 
 static STUDIES: &[&dyn Entry] = &[
     &Typed(contact::Contact),
-    &Legacy(rt::RtStudy),
+    &Typed(rt::Rt),
     &Legacy(eddy::Eddy),
     &Typed(stiff::Stiff),
     &Legacy(diffusion::Diffusion),

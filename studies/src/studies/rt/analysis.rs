@@ -1,0 +1,455 @@
+//! Findings of the rt study (no I/O): Table I's growth rates, their convergence with the mesh,
+//! the resistivity scan, the energy error, and the numbers of Figs. 5-8.
+
+use super::plan::{self, Case, Purpose, Variant, Window, ATWOOD, FIG_AMPLITUDE, FIG_DT, KA, LINEAR_LIMIT, NX, PAPER, ROWS};
+use super::run::{CaseResult, Frame};
+use crate::study::{log_crossing, log_slope, Done};
+use flipmhd::scene::generators::rt_growth_rate;
+use serde::Serialize;
+use std::f64::consts::PI;
+
+/// A growth-rate fit: rates of sqrt(enstrophy) and sqrt(kinetic energy) over [t0, t1].
+#[derive(Clone, Copy, Debug, Serialize)]
+pub struct Fit {
+    pub enstrophy: f64,
+    pub kinetic: f64,
+    pub t0: f64,
+    pub t1: f64,
+}
+
+/// One row of Table I at 30 x 15.
+#[derive(Clone, Debug, Serialize)]
+pub struct TableRow {
+    pub field: f64,
+    /// Chandrasekhar with k, and with k' in the magnetic term.
+    pub theory_k: f64,
+    pub theory_kprime: f64,
+    pub paper: f64,
+    pub flip: Fit,
+    pub ppm: Fit,
+    /// The Lagrangean mesh without remap.
+    pub lag: Fit,
+    /// FLIP with the exact inverse (full plan only).
+    pub exact: Option<Fit>,
+}
+
+impl TableRow {
+    pub fn fit(&self, v: Variant) -> Option<&Fit> {
+        match v {
+            Variant::Flip => Some(&self.flip),
+            Variant::Ppm => Some(&self.ppm),
+            Variant::Lag => Some(&self.lag),
+            Variant::Exact => self.exact.as_ref(),
+        }
+    }
+
+    /// The enstrophy rate of a variant, NaN where it was not run.
+    pub fn rate(&self, v: Variant) -> f64 {
+        self.fit(v).map_or(f64::NAN, |f| f.enstrophy)
+    }
+}
+
+/// Rows 1-2 on one mesh.
+#[derive(Clone, Debug, Serialize)]
+pub struct Resolution {
+    pub field: f64,
+    pub method: Variant,
+    pub nx: usize,
+    pub ny: usize,
+    pub theory_k: f64,
+    pub theory_kprime: f64,
+    pub enstrophy: f64,
+    pub kinetic: f64,
+    /// (enstrophy rate - theory_kprime) / theory_kprime.
+    pub error_rel: f64,
+}
+
+/// Error against the k' theory at 60 x 30 over that at 30 x 15 (first order: 0.5).
+#[derive(Clone, Copy, Debug, Serialize)]
+pub struct ErrorRatios {
+    pub flip_row1: f64,
+    pub flip_row2: f64,
+    pub ppm_row1: f64,
+    pub ppm_row2: f64,
+}
+
+/// The 0.60 row against a physical resistivity: the paper's doubling estimate and the eta at
+/// which other variants reach FLIP's eta = 0 rate, as magnetic Reynolds numbers.
+#[derive(Clone, Debug, Serialize)]
+pub struct Resistivity {
+    /// (eta, enstrophy rate), eta = 0 first.
+    pub flip: Vec<(f64, f64)>,
+    pub ppm: Vec<(f64, f64)>,
+    pub flip_exact: Vec<(f64, f64)>,
+    pub eta_double_flip: f64,
+    pub eta_equivalent_flip_exact: f64,
+    pub eta_equivalent_ppm: f64,
+    pub rm_double: f64,
+    pub grid_rm_double: f64,
+    pub rm_equivalent_exact: f64,
+    pub grid_rm_equivalent_exact: f64,
+    /// Eq. 29 with the Alfven Courant number, and Eq. 28's diffusivity dx^2 / (16 dt).
+    pub eq29_16c_alfven: f64,
+    pub eq28_eta: f64,
+}
+
+/// The energy error (E_tot - E_tot(0)) / (E_mag - E_mag(0)) of the figure runs.
+#[derive(Clone, Copy, Debug, Serialize)]
+pub struct Energy {
+    /// Largest |error| for 1 <= t <= 5: FLIP, PPM, FLIP on the Lagrangean mesh.
+    pub max_t1_5: [f64; 3],
+    /// Largest |error| for 1 <= t <= Fig. 6's time: FLIP, PPM.
+    pub max_to_fig6: [f64; 2],
+    /// |error| at Fig. 7's time: FLIP, PPM.
+    pub at_fig7: [f64; 2],
+    /// The run ended at kAt = 4.67 exactly: its last (short) step, the change of E_tot in it
+    /// and per step before it (mean of the ten before), over the magnetic-energy change.
+    pub short_dt: f64,
+    pub short_jump: f64,
+    pub short_before: f64,
+}
+
+/// A quantity of the four kAt = 2.8 runs.
+#[derive(Clone, Copy, Debug, Serialize)]
+pub struct Meshes {
+    pub flip_eulerian: f64,
+    pub flip_lagrangean: f64,
+    pub ppm_eulerian: f64,
+    pub lagrangean_no_remap: f64,
+}
+
+/// The numbers of Figs. 5-8.
+#[derive(Clone, Copy, Debug, Serialize)]
+pub struct FigureNumbers {
+    /// Initial interface velocity of the figure runs, units of sqrt(g/k).
+    pub amplitude: f64,
+    pub t_fig6: f64,
+    pub t_fig7: f64,
+    pub kat_fig6: f64,
+    pub kat_fig7: f64,
+    /// Penetration of the heavy fluid below the interface, in units of 1/k.
+    pub spike_fig6: f64,
+    pub spike_fig7: f64,
+    /// Particles per cell at Fig. 7's time: Lagrangean mesh (quadrilateral test and
+    /// `Mesh::locate`, and their disagreements), Eulerian mesh.
+    pub lagrangean_ppc: (usize, usize),
+    pub lagrangean_ppc_locate: (usize, usize),
+    pub locate_disagreements: usize,
+    pub eulerian_ppc: (usize, usize),
+    /// Where the continued Lagrangean run lost convexity (None: it did not by t = 12).
+    pub lag_failure_t: Option<f64>,
+    pub lag_failure_kat: Option<f64>,
+    /// Magnetic-energy change from t = 0 and enstrophy at Fig. 7's time.
+    pub delta_e_mag: Meshes,
+    pub enstrophy: Meshes,
+}
+
+/// Samples (t, value) of one drawn curve.
+pub type Curve = Vec<(f64, f64)>;
+
+/// What the figures draw.
+#[derive(Clone, Debug, Default)]
+pub struct Curves {
+    /// sqrt(E / E(first step)) of the Table I runs at 30 x 15: (row, FLIP, PPM).
+    pub enstrophy: Vec<(f64, Curve, Curve)>,
+    /// Energy error series: FLIP, PPM, FLIP on the Lagrangean mesh.
+    pub energy: [Curve; 3],
+    /// Frames: FLIP and PPM at t = 0, Fig. 6, Fig. 7; FLIP and no-remap on the Lagrangean mesh.
+    pub flip: [Frame; 3],
+    pub ppm: [Frame; 3],
+    pub flip_lag: Frame,
+    pub ppm_lag: Frame,
+}
+
+/// Everything the report says.
+#[derive(Clone, Debug, Serialize)]
+pub struct Findings {
+    pub quick: bool,
+    /// Start amplitudes and fit windows of rows 1-2 and of rows 3-4 (and the resistivity
+    /// scan); every window also ends where sqrt(enstrophy) first exceeds `linear_limit`.
+    pub fit_rows_1_2: Window,
+    pub fit_rows_3_4: Window,
+    pub linear_limit: f64,
+    pub resolutions: Vec<usize>,
+    pub table1: Vec<TableRow>,
+    pub resolution: Vec<Resolution>,
+    pub error_ratio_30_to_60: ErrorRatios,
+    pub row2_over_row4_flip: f64,
+    pub row4_over_row2_flip: f64,
+    pub resistivity: Resistivity,
+    pub energy: Energy,
+    pub figures: FigureNumbers,
+    #[serde(skip)]
+    pub curves: Curves,
+}
+
+impl Findings {
+    /// The enstrophy rate of a variant in Table I row `r` at 30 x 15.
+    pub fn g(&self, v: Variant, r: usize) -> f64 {
+        self.table1[r].rate(v)
+    }
+
+    /// The enstrophy and kinetic rates of rows 1-2 on an nx mesh.
+    pub fn resolved(&self, field: f64, method: Variant, nx: usize) -> (f64, f64) {
+        self.resolution
+            .iter()
+            .find(|e| e.field == field && e.method == method && e.nx == nx)
+            .map_or((f64::NAN, f64::NAN), |e| (e.enstrophy, e.kinetic))
+    }
+}
+
+/// Chandrasekhar's rate with k (None) or with k' at ny cells per wavelength.
+pub fn theory(field: f64, ny: Option<usize>) -> f64 {
+    rt_growth_rate(ATWOOD, field, ny)
+}
+
+/// Fit a growth run over the window of its row class, ended early where sqrt(enstrophy)
+/// exceeds the linear limit.
+pub fn fit(r: &CaseResult, fast: bool) -> Fit {
+    let Window { t0, t1, .. } = Window::of(fast);
+    let (t, e, k) = (&r.t, &r.enstrophy, &r.e_kin);
+    let t1 = t.iter().zip(e).find(|(&t, &e)| t > t0 && e.sqrt() > LINEAR_LIMIT).map_or(t1, |(&t, _)| t.min(t1));
+    Fit { enstrophy: 0.5 * log_slope(&r.samples(e), t0, t1), kinetic: 0.5 * log_slope(&r.samples(k), t0, t1), t0, t1 }
+}
+
+/// The finished cases, looked up by what they are.
+struct Cases<'a>(&'a [Done<Case, CaseResult>]);
+
+impl<'a> Cases<'a> {
+    fn find(&self, p: impl Fn(&Case) -> bool) -> Option<&'a CaseResult> {
+        self.0.iter().find(|d| p(&d.case)).map(|d| &d.result)
+    }
+
+    fn table(&self, v: Variant, row: usize, nx: usize) -> Option<&'a CaseResult> {
+        self.find(|c| c.variant == v && c.purpose == Purpose::Table { row } && c.nx == nx)
+    }
+
+    fn eta(&self, v: Variant, eta: f64) -> &'a CaseResult {
+        self.find(|c| c.variant == v && c.purpose == Purpose::Eta { eta }).expect("the plan has every resistivity run")
+    }
+
+    fn figure(&self, v: Variant, lagrangean: bool) -> &'a CaseResult {
+        self.find(|c| c.variant == v && c.purpose == Purpose::Figure && c.lagrangean == lagrangean).expect("the plan has every figure run")
+    }
+
+    fn purpose(&self, p: Purpose) -> &'a CaseResult {
+        self.find(|c| c.purpose == p).expect("the plan has the run")
+    }
+}
+
+/// The findings of every planned case.
+pub fn analyse(done: &[Done<Case, CaseResult>]) -> Findings {
+    let cases = Cases(done);
+    let quick = cases.table(Variant::Exact, 0, NX).is_none();
+    let options = crate::study::Options { quick };
+    let resolutions = plan::resolutions(&options);
+    let table1 = table(&cases);
+    let (resolution, error_ratio_30_to_60) = convergence(&cases, &resolutions);
+    let g = |v: Variant, r: usize| table1[r].rate(v);
+    let row2_over_row4_flip = g(Variant::Flip, 1) / g(Variant::Flip, 3);
+    let row4_over_row2_flip = g(Variant::Flip, 3) / g(Variant::Flip, 1);
+    let resistivity = resistivity(&cases, &table1, &options);
+    let (energy, energy_curves) = energy(&cases);
+    let figures = figure_numbers(&cases);
+    let (ff, fp) = (cases.figure(Variant::Flip, false), cases.figure(Variant::Ppm, false));
+    let frames = |r: &CaseResult| [0.0, plan::t_fig6(), plan::t_fig7()].map(|t| r.frame_at(t).clone());
+    let curves = Curves {
+        enstrophy: enstrophy_curves(&cases),
+        energy: energy_curves,
+        flip: frames(ff),
+        ppm: frames(fp),
+        flip_lag: cases.figure(Variant::Flip, true).frame_at(plan::t_fig7()).clone(),
+        ppm_lag: cases.figure(Variant::Lag, true).frame_at(plan::t_fig7()).clone(),
+    };
+    Findings {
+        quick,
+        fit_rows_1_2: plan::FAST,
+        fit_rows_3_4: plan::SLOW,
+        linear_limit: LINEAR_LIMIT,
+        resolutions,
+        table1,
+        resolution,
+        error_ratio_30_to_60,
+        row2_over_row4_flip,
+        row4_over_row2_flip,
+        resistivity,
+        energy,
+        figures,
+        curves,
+    }
+}
+
+fn table(cases: &Cases) -> Vec<TableRow> {
+    let ny0 = NX / 2;
+    ROWS.iter()
+        .enumerate()
+        .map(|(r, &f)| {
+            let fit_of = |v: Variant| cases.table(v, r, NX).map(|c| fit(c, r < 2));
+            let need = |v: Variant| fit_of(v).expect("the plan has every Table I run");
+            TableRow {
+                field: f,
+                theory_k: theory(f, None),
+                theory_kprime: theory(f, Some(ny0)),
+                paper: PAPER[r],
+                flip: need(Variant::Flip),
+                ppm: need(Variant::Ppm),
+                lag: need(Variant::Lag),
+                exact: fit_of(Variant::Exact),
+            }
+        })
+        .collect()
+}
+
+/// Rows 1-2 on every mesh, and the error ratio from 30 x 15 to 60 x 30.
+fn convergence(cases: &Cases, resolutions: &[usize]) -> (Vec<Resolution>, ErrorRatios) {
+    let mut entries = Vec::new();
+    let mut ratio = [[f64::NAN; 2]; 2];
+    for (r, &field) in ROWS.iter().enumerate().take(2) {
+        for (m, method) in [Variant::Flip, Variant::Ppm].into_iter().enumerate() {
+            let mut errors = Vec::new();
+            for &nx in resolutions {
+                let ft = fit(cases.table(method, r, nx).expect("the plan has every resolution run"), true);
+                let (th, th_p) = (theory(field, None), theory(field, Some(nx / 2)));
+                let error_rel = (ft.enstrophy - th_p) / th_p;
+                errors.push(error_rel.abs());
+                entries.push(Resolution {
+                    field,
+                    method,
+                    nx,
+                    ny: nx / 2,
+                    theory_k: th,
+                    theory_kprime: th_p,
+                    enstrophy: ft.enstrophy,
+                    kinetic: ft.kinetic,
+                    error_rel,
+                });
+            }
+            ratio[m][r] = errors[1] / errors[0];
+        }
+    }
+    (entries, ErrorRatios { flip_row1: ratio[0][0], flip_row2: ratio[0][1], ppm_row1: ratio[1][0], ppm_row2: ratio[1][1] })
+}
+
+fn resistivity(cases: &Cases, table1: &[TableRow], options: &crate::study::Options) -> Resistivity {
+    let scan = |v: Variant, list: Variant| {
+        let mut s = vec![(0.0, table1[2].rate(v))];
+        s.extend(plan::etas(options, list).iter().map(|&e| (e, fit(cases.eta(v, e), false).enstrophy)));
+        s
+    };
+    let g0 = table1[2].rate(Variant::Flip);
+    let (flip, ppm) = (scan(Variant::Flip, Variant::Flip), scan(Variant::Ppm, Variant::Flip));
+    let flip_exact = if options.quick { Vec::new() } else { scan(Variant::Exact, Variant::Exact) };
+    let eta_double_flip = log_crossing(&flip, 2.0 * g0);
+    let eta_equivalent_flip_exact = log_crossing(&flip_exact, g0);
+    let eta_equivalent_ppm = log_crossing(&ppm, g0);
+    let lambda = 2.0 * PI; // wavelength = Ly with k = 1
+    let dy = lambda / (NX / 2) as f64;
+    let alfven = ROWS[2].sqrt(); // A = sqrt(0.6) sqrt(g/k)
+    let rm = |eta: f64| alfven * lambda / eta;
+    let grid_rm = |eta: f64| alfven * dy / eta;
+    Resistivity {
+        eta_double_flip,
+        eta_equivalent_flip_exact,
+        eta_equivalent_ppm,
+        rm_double: rm(eta_double_flip),
+        grid_rm_double: grid_rm(eta_double_flip),
+        rm_equivalent_exact: rm(eta_equivalent_flip_exact),
+        grid_rm_equivalent_exact: grid_rm(eta_equivalent_flip_exact),
+        eq29_16c_alfven: 16.0 * alfven * FIG_DT / dy,
+        eq28_eta: dy * dy / (16.0 * FIG_DT),
+        flip,
+        ppm,
+        flip_exact,
+    }
+}
+
+/// (t, (E_tot - E_tot(0)) / (E_mag - E_mag(0))) after the first sample.
+fn energy_error(r: &CaseResult) -> Vec<(f64, f64)> {
+    let (et, em) = (&r.e_tot, &r.e_mag);
+    r.t.iter().zip(et.iter().zip(em)).skip(1).map(|(&t, (&e, &m))| (t, (e - et[0]) / (m - em[0]))).collect()
+}
+
+fn max_abs(s: &[(f64, f64)], a: f64, b: f64) -> f64 {
+    s.iter().filter(|p| p.0 >= a && p.0 <= b).map(|p| p.1.abs()).fold(0.0, f64::max)
+}
+
+/// The sample of s nearest to t.
+fn nearest(s: &[(f64, f64)], t: f64) -> f64 {
+    s.iter().min_by(|a, b| (a.0 - t).abs().total_cmp(&(b.0 - t).abs())).map_or(f64::NAN, |p| p.1)
+}
+
+fn energy(cases: &Cases) -> (Energy, [Vec<(f64, f64)>; 3]) {
+    let (t6, t7) = (plan::t_fig6(), plan::t_fig7());
+    let (ef, ep, efl) = (
+        energy_error(cases.figure(Variant::Flip, false)),
+        energy_error(cases.figure(Variant::Ppm, false)),
+        energy_error(cases.figure(Variant::Flip, true)),
+    );
+    let short = cases.purpose(Purpose::ShortStep);
+    let (et, em) = (&short.e_tot, &short.e_mag);
+    let n = et.len();
+    let dm = em[n - 1] - em[0];
+    let e = Energy {
+        max_t1_5: [max_abs(&ef, 1.0, 5.0), max_abs(&ep, 1.0, 5.0), max_abs(&efl, 1.0, 5.0)],
+        max_to_fig6: [max_abs(&ef, 1.0, t6), max_abs(&ep, 1.0, t6)],
+        at_fig7: [nearest(&ef, t7).abs(), nearest(&ep, t7).abs()],
+        short_dt: short.dt[n - 1],
+        short_jump: (et[n - 1] - et[n - 2]) / dm,
+        short_before: (et[n - 2] - et[n - 12]) / 10.0 / dm,
+    };
+    (e, [ef, ep, efl])
+}
+
+/// Penetration of the heavy fluid below the interface (x = 2 pi), in units of 1/k.
+fn spike(f: &Frame) -> f64 {
+    f.heavy.iter().map(|p| 2.0 * PI - p[0]).fold(f64::NEG_INFINITY, f64::max)
+}
+
+fn figure_numbers(cases: &Cases) -> FigureNumbers {
+    let (t6, t7) = (plan::t_fig6(), plan::t_fig7());
+    let (ff, fp, fl, pl) = (
+        cases.figure(Variant::Flip, false),
+        cases.figure(Variant::Ppm, false),
+        cases.figure(Variant::Flip, true),
+        cases.figure(Variant::Lag, true),
+    );
+    let counts = |r: &CaseResult| r.frame_at(t7).counts.unwrap_or_default();
+    let (lag, eul) = (counts(fl), counts(ff));
+    let failure = cases.purpose(Purpose::LagFailure);
+    let at = |r: &CaseResult, column: &[f64], t: f64| nearest(&r.samples(column), t);
+    let dmag = |r: &CaseResult| at(r, &r.e_mag, t7) - at(r, &r.e_mag, 0.0);
+    let ens = |r: &CaseResult| at(r, &r.enstrophy, t7);
+    let lag_failure_t = failure.stopped.as_ref().and_then(|_| failure.t.last().copied());
+    FigureNumbers {
+        amplitude: FIG_AMPLITUDE,
+        t_fig6: t6,
+        t_fig7: t7,
+        kat_fig6: t6 * KA,
+        kat_fig7: t7 * KA,
+        spike_fig6: spike(ff.frame_at(t6)),
+        spike_fig7: spike(ff.frame_at(t7)),
+        lagrangean_ppc: lag.polygon,
+        lagrangean_ppc_locate: lag.locate,
+        locate_disagreements: lag.disagreements,
+        eulerian_ppc: eul.polygon,
+        lag_failure_t,
+        lag_failure_kat: lag_failure_t.map(|t| t * KA),
+        delta_e_mag: Meshes { flip_eulerian: dmag(ff), flip_lagrangean: dmag(fl), ppm_eulerian: dmag(fp), lagrangean_no_remap: dmag(pl) },
+        enstrophy: Meshes { flip_eulerian: ens(ff), flip_lagrangean: ens(fl), ppm_eulerian: ens(fp), lagrangean_no_remap: ens(pl) },
+    }
+}
+
+/// sqrt(E / E(first step)) of the Table I runs at 30 x 15.
+fn enstrophy_curves(cases: &Cases) -> Vec<(f64, Curve, Curve)> {
+    let curve = |r: &CaseResult| {
+        let e0 = r.enstrophy.get(1).copied().unwrap_or(1.0).max(1e-300);
+        r.t.iter().zip(&r.enstrophy).skip(1).map(|(&t, &e)| (t, (e / e0).sqrt())).collect::<Vec<_>>()
+    };
+    ROWS.iter()
+        .enumerate()
+        .map(|(r, &f)| {
+            let get = |v: Variant| cases.table(v, r, NX).expect("the plan has every Table I run");
+            (f, curve(get(Variant::Flip)), curve(get(Variant::Ppm)))
+        })
+        .collect()
+}
