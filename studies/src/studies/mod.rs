@@ -17,7 +17,7 @@ static STUDIES: &[&dyn Entry] = &[
     &Typed(rt::Rt),
     &Legacy(eddy::Eddy),
     &Typed(stiff::Stiff),
-    &Legacy(diffusion::Diffusion),
+    &Typed(diffusion::Diffusion),
     &Typed(galilean::Galilean),
     &Typed(work_precision::WorkPrecision),
 ];
