@@ -4,108 +4,12 @@
 //! apart, in fields that are not serialised: they come from the cases' [`Cost`], which
 //! differs from run to run, and findings are compared bit for bit.
 
+use super::measures::{Band, Measure, MEASURES};
 use super::plan::{ladder, Case, Method, Problem, PROBLEMS, RT_ATWOOD, RT_FIELD};
-use super::run::{CaseResult, Measured};
+use super::run::CaseResult;
 use crate::study::{fit, Cost, Done};
 use flipmhd::scene::generators::rt_growth_rate;
 use serde::Serialize;
-
-/// An error measure of a problem.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Measure {
-    AlfvenL1,
-    LoopEmag,
-    LoopAz,
-    ContactBz,
-    ContactBzTransport,
-    RtGrowth,
-}
-
-pub const MEASURES: [Measure; 6] =
-    [Measure::AlfvenL1, Measure::LoopEmag, Measure::LoopAz, Measure::ContactBz, Measure::ContactBzTransport, Measure::RtGrowth];
-
-impl Measure {
-    pub fn key(self) -> &'static str {
-        match self {
-            Measure::AlfvenL1 => "alfven_l1",
-            Measure::LoopEmag => "loop_emag",
-            Measure::LoopAz => "loop_az",
-            Measure::ContactBz => "contact_bz",
-            Measure::ContactBzTransport => "contact_bz_transport",
-            Measure::RtGrowth => "rt_growth",
-        }
-    }
-
-    pub fn problem(self) -> Problem {
-        match self {
-            Measure::AlfvenL1 => Problem::Alfven,
-            Measure::LoopEmag | Measure::LoopAz => Problem::FieldLoop,
-            Measure::ContactBz | Measure::ContactBzTransport => Problem::Contact,
-            Measure::RtGrowth => Problem::Rt,
-        }
-    }
-
-    /// Short name (the y axis).
-    pub fn name(self) -> &'static str {
-        match self {
-            Measure::AlfvenL1 => "L1 error of u_z after one period (relative)",
-            Measure::LoopEmag => "magnetic energy lost, 1 - E_mag(2)/E_mag(0)",
-            Measure::LoopAz => "L1 error of A_z at t = 2 (relative)",
-            Measure::ContactBz => "L1 error of B_z after two transits (relative)",
-            Measure::ContactBzTransport => "L1 change of B_z over two transits (relative)",
-            Measure::RtGrowth => "|gamma - gamma_theory| / gamma_theory",
-        }
-    }
-
-    pub fn definition(self) -> &'static str {
-        match self {
-            Measure::AlfvenL1 => {
-                "L1 error of u_z at the vertices after one period (t = 1) against the exact travelling wave, relative to the \
-                 L1 norm of the exact perturbation (run metric `l1_rel`)"
-            }
-            Measure::LoopEmag => {
-                "fraction of the magnetic energy lost after two crossings, 1 - E_mag(t = 2)/E_mag(0) (run metric \
-                 `e_mag_fraction_kept`); the exact answer is 0"
-            }
-            Measure::LoopAz => {
-                "L1 error of the vertex A_z at t = 2 against the initial loop translated by u t (means removed), relative to \
-                 the L1 norm of the exact A_z (run metric `az_l1_rel`)"
-            }
-            Measure::ContactBz => {
-                "L1 error of B_z over all cells at t = 12.5 (two transits) against the exact solution, the sharp +-b0 \
-                 profile back at its starting place (its jumps lie on cell edges, so its cell averages are exactly +-b0), \
-                 relative to its L1 norm b0; it includes the mollification of the initial particle-to-grid interpolation, \
-                 which both methods start from"
-            }
-            Measure::ContactBzTransport => {
-                "L1 difference of B_z over all cells between t = 12.5 and the run's own initial grid profile (t = 0), \
-                 relative to b0: what the transport adds to the initial mollification (the exact change is 0)"
-            }
-            Measure::RtGrowth => {
-                "relative error of the growth rate for (kA)^2/kg = 0.1675 against Chandrasekhar's gamma/sqrt(kg) = \
-                 sqrt(0.6 - 0.1675) = 0.6576 (continuum k); gamma is half the log-slope of the enstrophy (Eq. 38) on \
-                 t in [4, 8], ended where sqrt(enstrophy) first exceeds 0.05, as in the `rt` study"
-            }
-        }
-    }
-
-    /// The error of a run (NaN for a stopped run).
-    pub fn error(self, measured: Option<&Measured>) -> f64 {
-        match (self, measured) {
-            (Measure::AlfvenL1, Some(Measured::Alfven { l1_rel, .. })) => *l1_rel,
-            (Measure::LoopEmag, Some(Measured::FieldLoop { e_mag_fraction_kept, .. })) => 1.0 - e_mag_fraction_kept,
-            (Measure::LoopAz, Some(Measured::FieldLoop { az_l1_rel, .. })) => *az_l1_rel,
-            (Measure::ContactBz, Some(Measured::Contact(e))) => e.exact,
-            (Measure::ContactBzTransport, Some(Measured::Contact(e))) => e.transport,
-            (Measure::RtGrowth, Some(Measured::Rt { growth_rate, .. })) => {
-                let theory = rt_growth_rate(RT_ATWOOD, RT_FIELD, None);
-                ((growth_rate - theory) / theory).abs()
-            }
-            _ => f64::NAN,
-        }
-    }
-}
 
 /// One finished run.
 #[derive(Clone, Debug, Serialize)]
@@ -122,7 +26,7 @@ pub struct Rung {
 
 impl Rung {
     pub fn error(&self, m: Measure) -> f64 {
-        m.error(self.result.measured.as_ref())
+        m.value(self.result.measured.as_ref(), self.n).value
     }
 
     /// Wall time of one step (s).
@@ -137,6 +41,13 @@ pub struct Ladder {
     pub method: Method,
     pub n: Vec<f64>,
     pub error: Vec<f64>,
+    /// For a measure over a window: its band on each rung (the error is the band's mean).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub bands: Vec<Band>,
+    /// For a fitted measure: the standard error of each rung's error (a rung whose error is
+    /// not at least twice it is a bound, not a measurement).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub error_se: Vec<f64>,
     /// Least-squares slope of log error against log n, negated, with its standard error.
     pub order_fit: f64,
     pub order_fit_se: f64,
@@ -150,7 +61,10 @@ pub struct Ladder {
 impl Ladder {
     fn new(method: Method, rungs: &[&Rung], m: Measure) -> Ladder {
         let n: Vec<f64> = rungs.iter().map(|r| r.n as f64).collect();
-        let error: Vec<f64> = rungs.iter().map(|r| r.error(m)).collect();
+        let values: Vec<_> = rungs.iter().map(|r| m.value(r.result.measured.as_ref(), r.n)).collect();
+        let error: Vec<f64> = values.iter().map(|v| v.value).collect();
+        let bands: Vec<Band> = values.iter().filter_map(|v| v.band).collect();
+        let error_se: Vec<f64> = values.iter().filter_map(|v| v.se).collect();
         let points: Vec<(f64, f64)> = n.iter().map(|n| n.ln()).zip(error.iter().copied()).collect();
         let fit = fit::log_line(&points, f64::NEG_INFINITY, f64::INFINITY);
         let k = n.len();
@@ -161,19 +75,37 @@ impl Ladder {
             order_fit_se: fit.map_or(f64::NAN, |l| l.slope_se),
             order_finest_pair,
             wall_s: rungs.iter().map(|r| r.cost.wall_s).collect(),
+            bands: if bands.len() == n.len() { bands } else { Vec::new() },
+            error_se: if error_se.len() == n.len() { error_se } else { Vec::new() },
             n,
             error,
         }
     }
 
-    /// (wall time, error) of each rung, in order of refinement.
+    /// (wall time, error) of each rung, in order of refinement; a rung whose error is a bound
+    /// counts with its bound (a method reaches a level only where it is measured to).
     pub fn wall_error(&self) -> Vec<(f64, f64)> {
-        self.wall_s.iter().copied().zip(self.error.iter().copied()).collect()
+        self.wall_s.iter().copied().zip(self.reached()).collect()
+    }
+
+    /// Each rung's error, or its bound where it is one.
+    fn reached(&self) -> Vec<f64> {
+        (0..self.n.len()).map(|k| self.bound(k)).collect()
     }
 
     /// (n, error) of each rung.
     pub fn points(&self) -> Vec<(f64, f64)> {
         self.n.iter().copied().zip(self.error.iter().copied()).collect()
+    }
+
+    /// Whether rung k's error is a bound: not at least twice its standard error.
+    pub fn is_bound(&self, k: usize) -> bool {
+        self.error_se.get(k).is_some_and(|se| !(self.error[k].abs() >= 2.0 * se))
+    }
+
+    /// The bound on rung k's error, |error| + 2 se (the error itself where it is measured).
+    pub fn bound(&self, k: usize) -> f64 {
+        self.error[k].abs() + if self.is_bound(k) { 2.0 * self.error_se[k] } else { 0.0 }
     }
 
     /// Slope of log wall time against log n.
@@ -183,11 +115,11 @@ impl Ladder {
     }
 
     fn min_error(&self) -> f64 {
-        self.error.iter().copied().filter(|e| e.is_finite() && *e > 0.0).fold(f64::INFINITY, f64::min)
+        self.reached().into_iter().filter(|e| e.is_finite() && *e > 0.0).fold(f64::INFINITY, f64::min)
     }
 
     fn coarsest_error(&self) -> f64 {
-        self.error.iter().copied().find(|e| e.is_finite() && *e > 0.0).unwrap_or(f64::NAN)
+        self.reached().into_iter().find(|e| e.is_finite() && *e > 0.0).unwrap_or(f64::NAN)
     }
 }
 
@@ -254,7 +186,7 @@ pub enum LevelKind {
 
 /// A level reading: which method reaches an error level first (from wall times: cost).
 #[derive(Clone, Debug)]
-pub struct Reading {
+pub struct LevelReading {
     pub level: f64,
     pub kind: LevelKind,
     pub reach: Vec<(Method, Reach)>,
@@ -263,13 +195,13 @@ pub struct Reading {
     pub margin: f64,
 }
 
-fn reading(ladders: &[Ladder], level: f64, kind: LevelKind) -> Reading {
+fn reading(ladders: &[Ladder], level: f64, kind: LevelKind) -> LevelReading {
     let reach: Vec<(Method, Reach)> = ladders.iter().map(|l| (l.method, time_at(&l.wall_error(), level))).collect();
     let mut times: Vec<(Method, f64)> = reach.iter().filter_map(|(m, r)| r.time().map(|t| (*m, t))).collect();
     times.sort_by(|a, b| a.1.total_cmp(&b.1));
     let winner = times.first().map(|w| w.0);
     let margin = if times.len() >= 2 { times[1].1 / times[0].1 } else { f64::NAN };
-    Reading { level, kind, reach, winner, margin }
+    LevelReading { level, kind, reach, winner, margin }
 }
 
 /// One error measure across the methods.
@@ -281,7 +213,7 @@ pub struct MeasureFindings {
     pub levels: Vec<(f64, LevelKind)>,
     /// The wall times at each level (not serialised: cost).
     #[serde(skip)]
-    pub readings: Vec<Reading>,
+    pub readings: Vec<LevelReading>,
 }
 
 impl MeasureFindings {
@@ -358,6 +290,10 @@ fn problem(problem: Problem, quick: bool, all: &[Rung]) -> ProblemFindings {
             let mut levels = vec![(common, LevelKind::Common)];
             if loose.is_finite() && loose > 3.0 * common {
                 levels.push((loose, LevelKind::Loose));
+            }
+            // The wall times are read on the headline measures only.
+            if !measure.headline() {
+                levels.clear();
             }
             let readings = levels.iter().map(|&(level, kind)| reading(&ladders, level, kind)).collect();
             MeasureFindings { measure, ladders, levels, readings }

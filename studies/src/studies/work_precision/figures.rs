@@ -1,14 +1,41 @@
 //! The work-precision figures: per error measure, error against wall time and error against
 //! resolution, one series per method.
 
-use super::analysis::{Findings, MeasureFindings, ProblemFindings};
+use super::analysis::{Findings, Ladder, MeasureFindings, ProblemFindings};
 use super::plan::Method;
+use crate::study::format::measured;
 use crate::study::Figure;
-use flipmhd::output::figures::{Axis, Dash, LinePlot, Series};
+use flipmhd::output::figures::{Axis, Dash, LinePlot, Marker, Series};
 
 /// Every figure of the report.
 pub fn figures(f: &Findings) -> Vec<Figure> {
-    f.problems.iter().flat_map(|p| p.measures.iter().flat_map(move |m| [work_precision(p, m), convergence(p, m)])).collect()
+    f.problems
+        .iter()
+        .flat_map(|p| p.measures.iter().filter(|m| m.measure.headline()).flat_map(move |m| [work_precision(p, m), convergence(p, m)]))
+        .collect()
+}
+
+/// A ladder's rungs as series at x = `x(k)`: the measured errors, and the rungs whose error is
+/// not at least twice its standard error as their bounds (|error| + 2 se), marked as bounds.
+fn ladder_series(l: &Ladder, x: impl Fn(usize) -> f64, label: String, dash: Dash) -> Vec<(String, Series)> {
+    let (mut measured, mut bounds) = (Vec::new(), Vec::new());
+    for k in 0..l.n.len() {
+        if l.is_bound(k) {
+            bounds.push((x(k), l.bound(k)));
+        } else {
+            measured.push((x(k), l.error[k]));
+        }
+    }
+    let mut series = vec![(l.method.key().to_string(), Series::new(label, measured).dash(dash).color(color(l.method)))];
+    if !bounds.is_empty() {
+        series.push((
+            format!("{}_bound", l.method.key()),
+            Series::points(format!("{}: upper bound, |error| + 2 se (error below twice its standard error)", l.method.label()), bounds)
+                .marker(Marker::InvertedTriangle)
+                .color(color(l.method)),
+        ));
+    }
+    series
 }
 
 fn color(m: Method) -> usize {
@@ -25,9 +52,9 @@ fn work_precision(p: &ProblemFindings, mf: &MeasureFindings) -> Figure {
     let mut series: Vec<(String, Series)> = mf
         .ladders
         .iter()
-        .map(|l| {
+        .flat_map(|l| {
             let style = if l.n.len() > 1 { Dash::Solid } else { Dash::None };
-            (l.method.key().to_string(), Series::new(l.method.label(), l.wall_error()).dash(style).color(color(l.method)))
+            ladder_series(l, |k| l.wall_s[k], l.method.label().to_string(), style)
         })
         .collect();
     let walls: Vec<f64> = mf.ladders.iter().flat_map(|l| l.wall_s.iter().copied()).filter(|t| *t > 0.0).collect();
@@ -56,15 +83,15 @@ fn convergence(p: &ProblemFindings, mf: &MeasureFindings) -> Figure {
     let mut series: Vec<(String, Series)> = mf
         .ladders
         .iter()
-        .map(|l| {
+        .flat_map(|l| {
             // The series inverse is dashed: its errors often coincide with the exact inverse's.
             let style = match (l.n.len() > 1, l.method == Method::FlipSeries) {
                 (false, _) => Dash::None,
                 (true, true) => Dash::Dashed,
                 (true, false) => Dash::Solid,
             };
-            let label = format!("{} (order {})", l.method.label(), fixed2(l.order_fit));
-            (l.method.key().to_string(), Series::new(label, l.points()).dash(style).color(color(l.method)))
+            let label = format!("{} (order {})", l.method.label(), measured(l.order_fit, l.order_fit_se));
+            ladder_series(l, |k| l.n[k], label, style)
         })
         .collect();
     // Reference slopes from half the smallest error on the coarsest rung.
@@ -91,12 +118,4 @@ fn convergence(p: &ProblemFindings, mf: &MeasureFindings) -> Figure {
         Axis::log(mf.measure.name()),
     );
     Figure::line(format!("conv_{}", mf.measure.key()), axes, series.iter().map(|(c, s)| (c.as_str(), s.clone())).collect())
-}
-
-fn fixed2(x: f64) -> String {
-    if x.is_finite() {
-        format!("{x:.2}")
-    } else {
-        "-".into()
-    }
 }

@@ -22,11 +22,15 @@
 
 mod analysis;
 mod figures;
+mod measures;
+mod notes;
 mod plan;
 mod report;
 mod run;
+mod tables;
 
-pub use analysis::{nice, time_at, Findings, Ladder, Measure, MeasureFindings, ProblemFindings, Reach, Rung};
+pub use analysis::{nice, time_at, Findings, Ladder, MeasureFindings, ProblemFindings, Reach, Rung};
+pub use measures::{Band, Measure};
 pub use plan::{Case, Method, Problem};
 pub use run::{CaseResult, Measured};
 

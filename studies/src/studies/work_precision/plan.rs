@@ -19,27 +19,64 @@ pub const RT_DT_30: f64 = 0.05;
 pub const CONTACT_LY: f64 = 50.0;
 pub const CONTACT_NX: usize = 4;
 pub const CONTACT_B0: f64 = 0.25;
+/// The flow speed along y (the scene file `contact.toml`).
+pub const CONTACT_U: f64 = 8.0;
 pub const CONTACT_T_END: f64 = 12.5;
+
+/// Contact: the measurement time, ny/60 cells short of two transits (u t / dy = 2 ny - ny/60):
+/// a third or two thirds of a cell away from a whole number of cells on every rung of the
+/// ladders (20 ... 320), so FLIP's particles are not at their starting offsets (issue 11).
+pub const CONTACT_T_MEASURE: f64 = CONTACT_T_END - 5.0 / 48.0;
 
 /// Alfven wave: cells across the thin direction.
 pub const ALFVEN_NY: usize = 4;
+
+/// The oblique waves' box (the scene files `linear_alfven_oblique.toml`,
+/// `linear_fast_oblique.toml`): sqrt 5 x sqrt 5 / 2, one wavelength along each side.
+pub const OBLIQUE_BOX: [f64; 2] = [2.23606797749979, 1.118033988749895];
+
+/// Field loop: the end (two crossings in x and y: every mesh has moved a whole number of
+/// cells) and the measurement time (SPEC 4: 1.9 n cells in x and 0.95 n in y, 0.2 to 0.8 of a
+/// cell off a whole number on every rung of the ladders, 32 ... 256).
+pub const LOOP_T_END: f64 = 2.0;
+pub const LOOP_T_MEASURE: f64 = 1.9;
+/// The loop: A_z = amplitude max(radius - r, 0) about the box centre, carried at (2, 1) through
+/// the periodic box [-1, 1] x [-0.5, 0.5] (the scene file `field_loop.toml`).
+pub const LOOP_AMPLITUDE: f64 = 1e-3;
+pub const LOOP_RADIUS: f64 = 0.3;
+pub const LOOP_VELOCITY: [f64; 2] = [2.0, 1.0];
+pub const LOOP_BOX: [[f64; 2]; 2] = [[-1.0, 1.0], [-0.5, 0.5]];
+/// Samples of a transport measure over its window (the last cell crossing), ends included.
+pub const WINDOW_INTERVALS: usize = 8;
+
+/// The analytic magnetic energy of the loop, amplitude^2 pi R^2 / 2 (|B| = amplitude inside r < R).
+pub fn loop_energy() -> f64 {
+    0.5 * LOOP_AMPLITUDE * LOOP_AMPLITUDE * std::f64::consts::PI * LOOP_RADIUS * LOOP_RADIUS
+}
 
 /// A problem with an exact or a theoretical answer.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Problem {
     Alfven,
+    /// The oblique 2-D Alfven wave of the Eulerian regression tests (Gardiner & Stone 2008).
+    AlfvenOblique,
+    /// The oblique 2-D fast magnetosonic wave of the same set-up.
+    FastOblique,
     FieldLoop,
     Contact,
     Rt,
 }
 
-pub const PROBLEMS: [Problem; 4] = [Problem::Alfven, Problem::FieldLoop, Problem::Contact, Problem::Rt];
+pub const PROBLEMS: [Problem; 6] =
+    [Problem::Alfven, Problem::AlfvenOblique, Problem::FastOblique, Problem::FieldLoop, Problem::Contact, Problem::Rt];
 
 impl Problem {
     pub fn key(self) -> &'static str {
         match self {
             Problem::Alfven => "alfven",
+            Problem::AlfvenOblique => "alfven_oblique",
+            Problem::FastOblique => "fast_oblique",
             Problem::FieldLoop => "field_loop",
             Problem::Contact => "contact",
             Problem::Rt => "rt",
@@ -49,6 +86,8 @@ impl Problem {
     pub fn title(self) -> &'static str {
         match self {
             Problem::Alfven => "Linear Alfven wave",
+            Problem::AlfvenOblique => "Oblique linear Alfven wave (2-D)",
+            Problem::FastOblique => "Oblique linear fast wave (2-D)",
             Problem::FieldLoop => "Field-loop advection",
             Problem::Contact => "Magnetic contact discontinuity",
             Problem::Rt => "Magnetic Rayleigh-Taylor growth rate",
@@ -59,6 +98,7 @@ impl Problem {
     pub fn resolution(self) -> &'static str {
         match self {
             Problem::Alfven => "nx = cells per wavelength (box nx x 4, square cells)",
+            Problem::AlfvenOblique | Problem::FastOblique => "nx (mesh nx x nx/2 on sqrt 5 x sqrt 5 / 2)",
             Problem::FieldLoop => "nx (mesh nx x nx/2 on [-1, 1] x [-0.5, 0.5])",
             Problem::Contact => "ny = cells along the flow (box 4 x ny, square cells)",
             Problem::Rt => "nx (mesh nx x nx/2; ny = nx/2 cells per wavelength)",
@@ -69,9 +109,38 @@ impl Problem {
     pub fn mesh(self, n: usize) -> (usize, usize) {
         match self {
             Problem::Alfven => (n, ALFVEN_NY),
-            Problem::FieldLoop | Problem::Rt => (n, n / 2),
+            Problem::FieldLoop | Problem::Rt | Problem::AlfvenOblique | Problem::FastOblique => (n, n / 2),
             Problem::Contact => (CONTACT_NX, n),
         }
+    }
+
+    /// Cells the flow crosses per unit time along x and y on rung n (zero where it does not
+    /// move); None for a problem without transport.
+    pub fn cells_per_time(self, n: usize) -> Option<[f64; 2]> {
+        let (nx, ny) = self.mesh(n);
+        match self {
+            Problem::FieldLoop => {
+                let dx = [(LOOP_BOX[0][1] - LOOP_BOX[0][0]) / nx as f64, (LOOP_BOX[1][1] - LOOP_BOX[1][0]) / ny as f64];
+                Some([LOOP_VELOCITY[0] / dx[0], LOOP_VELOCITY[1] / dx[1]])
+            }
+            Problem::Contact => Some([0.0, CONTACT_U / (CONTACT_LY / ny as f64)]),
+            Problem::Alfven | Problem::AlfvenOblique | Problem::FastOblique | Problem::Rt => None,
+        }
+    }
+
+    /// A transport measure's window on rung n: the last cell crossing before the measurement
+    /// time (the time over which every offset of the flow within a cell comes round once).
+    pub fn window(self, n: usize) -> Option<(f64, f64)> {
+        let rates = self.cells_per_time(n)?;
+        let slowest = rates.iter().copied().filter(|r| *r > 0.0).fold(f64::INFINITY, f64::min);
+        let t1 = if self == Problem::FieldLoop { LOOP_T_MEASURE } else { CONTACT_T_MEASURE };
+        Some((t1 - 1.0 / slowest, t1))
+    }
+
+    /// The times a transport measure is sampled at on rung n: over its window, ends included.
+    pub fn sample_times(self, n: usize) -> Vec<f64> {
+        self.window(n)
+            .map_or_else(Vec::new, |(t0, t1)| (0..=WINDOW_INTERVALS).map(|j| t0 + (t1 - t0) * j as f64 / WINDOW_INTERVALS as f64).collect())
     }
 
     /// The scene file and overrides of rung n, without the method.
@@ -88,14 +157,24 @@ impl Problem {
                 sets.push("output.snapshots=[]".into());
                 "linear_alfven.toml"
             }
-            Problem::FieldLoop => {
+            Problem::AlfvenOblique | Problem::FastOblique => {
+                // The scene's box; dt_max = 0.5 h / c (c the wave's speed, 1 or 2), the scene's
+                // own cap scaled with the cell: the same Courant number on every rung.
+                let (c, file) =
+                    if self == Problem::AlfvenOblique { (1.0, "linear_alfven_oblique.toml") } else { (2.0, "linear_fast_oblique.toml") };
+                sets.push(format!("method.dt_max={:?}", 0.5 * (OBLIQUE_BOX[0] / nx as f64).min(OBLIQUE_BOX[1] / ny as f64) / c));
                 sets.push("output.snapshots=[]".into());
+                file
+            }
+            Problem::FieldLoop => {
+                sets.push(format!("output.snapshots=[{}]", times(self.sample_times(n), LOOP_T_END)));
+                sets.push(format!("scene.t_end={LOOP_T_END:?}"));
                 "field_loop.toml"
             }
             Problem::Contact => {
                 let dy = CONTACT_LY / n as f64;
                 sets.push(format!("mesh.extent=[[0.0, {:?}], [0.0, {CONTACT_LY:?}]]", CONTACT_NX as f64 * dy));
-                sets.push(format!("output.snapshots=[0.0, {CONTACT_T_END:?}]"));
+                sets.push(format!("output.snapshots=[{}]", times(self.sample_times(n), CONTACT_T_END)));
                 sets.push(format!("scene.t_end={CONTACT_T_END:?}"));
                 "contact.toml"
             }
@@ -111,6 +190,12 @@ impl Problem {
         let refs: Vec<&str> = sets.iter().map(|s| s.as_str()).collect();
         CaseSpec::new(label, scene, &refs)
     }
+}
+
+/// Snapshot times as TOML: t = 0, the samples, and the (commensurate) end.
+fn times(samples: Vec<f64>, t_end: f64) -> String {
+    let all: Vec<String> = std::iter::once(0.0).chain(samples).chain(std::iter::once(t_end)).map(|t| format!("{t:?}")).collect();
+    all.join(", ")
 }
 
 /// A method or FLIP variant.
@@ -196,7 +281,11 @@ pub fn ladder(problem: Problem, quick: bool) -> Vec<(Method, Vec<usize>)> {
             (FlipExact, v(&[16, 32, 64, 128])),
             (Ppm, v(&[16, 32, 64, 128, 256])),
         ],
-        (Problem::FieldLoop, true) => vec![(Flip, v(&[32, 64])), (FlipSeries, v(&[32])), (Ppm, v(&[32, 64]))],
+        (Problem::AlfvenOblique | Problem::FastOblique, true) => vec![(Flip, v(&[32, 64])), (Ppm, v(&[32, 64]))],
+        (Problem::AlfvenOblique | Problem::FastOblique, false) => {
+            vec![(Flip, v(&[32, 64, 128, 256])), (FlipExact, v(&[32, 64])), (Ppm, v(&[32, 64, 128, 256]))]
+        }
+        (Problem::FieldLoop, true) => vec![(Flip, v(&[32, 64, 128])), (FlipSeries, v(&[32])), (Ppm, v(&[32, 64]))],
         (Problem::FieldLoop, false) => {
             vec![(Flip, v(&[32, 64, 128, 256])), (FlipSeries, v(&[32, 64, 128])), (FlipExact, v(&[32, 64])), (Ppm, v(&[32, 64, 128, 256]))]
         }
@@ -226,4 +315,46 @@ pub fn plan(options: &Options) -> Vec<Case> {
             ladder(problem, quick).into_iter().flat_map(move |(method, ns)| ns.into_iter().map(move |n| Case { problem, method, n, quick }))
         })
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Distance of x from the nearest whole number.
+    fn off_whole(x: f64) -> f64 {
+        (x - x.round()).abs()
+    }
+
+    #[test]
+    fn measurement_times_are_off_a_whole_number_of_cells_on_every_rung_and_the_ends_are_on_it() {
+        for quick in [true, false] {
+            for problem in [Problem::FieldLoop, Problem::Contact] {
+                let (t_measure, t_end) = match problem {
+                    Problem::FieldLoop => (LOOP_T_MEASURE, LOOP_T_END),
+                    _ => (CONTACT_T_MEASURE, CONTACT_T_END),
+                };
+                for (_, ns) in ladder(problem, quick) {
+                    for n in ns {
+                        let rates = problem.cells_per_time(n).unwrap();
+                        for rate in rates.iter().filter(|r| **r > 0.0) {
+                            assert!(
+                                off_whole(rate * t_measure) >= 0.19,
+                                "{problem:?} n = {n}: {} cells at t = {t_measure}",
+                                rate * t_measure
+                            );
+                            assert!(off_whole(rate * t_end) < 1e-9, "{problem:?} n = {n}: the end is commensurate");
+                        }
+                        // The window is one crossing of the slowest direction: every offset comes round once.
+                        let (t0, t1) = problem.window(n).unwrap();
+                        let slowest = rates.iter().copied().filter(|r| *r > 0.0).fold(f64::INFINITY, f64::min);
+                        assert!((slowest * (t1 - t0) - 1.0).abs() < 1e-12 && t1 == t_measure);
+                        assert!(rates.iter().all(|r| off_whole(r * (t1 - t0)) < 1e-9), "{problem:?} n = {n}: whole crossings in x and y");
+                        let times = problem.sample_times(n);
+                        assert_eq!((times.len(), times[0], times[WINDOW_INTERVALS]), (WINDOW_INTERVALS + 1, t0, t1));
+                    }
+                }
+            }
+        }
+    }
 }
