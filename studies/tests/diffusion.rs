@@ -47,6 +47,6 @@ fn diffusion_quick_measures_grid_rm_and_the_double_interpolation() {
         assert_eq!(j["exact_grid_rm_double_is_lower_bound"], serde_json::json!(false), "{j}");
         assert!(num(&j["exact_over_lumped_grid_rm_double"]) >= 10.0, "exact / lumped doubling grid Rm {j}");
     }
-    assert!(out.join("grid_rm_vs_c_n32.png").exists() && out.join("rt_grid_rm_vs_c.csv").exists());
+    assert!(out.join("grid_rm_vs_c_n16.png").exists() && out.join("rt_grid_rm_vs_c.csv").exists());
     let _ = std::fs::remove_dir_all(&out);
 }

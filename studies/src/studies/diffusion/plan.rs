@@ -122,26 +122,28 @@ pub struct Sizes {
 impl Sizes {
     pub fn new(quick: bool) -> Sizes {
         if quick {
+            // Sized for CI (about 20 s of CPU): one wave mesh, the exact inverse's RT runs at
+            // C = 0.5 (stable there in the full plan) and a shorter eta scan.
             Sizes {
                 t_end: 1.0,
                 intervals: 8,
-                meshes: vec![16, 32],
+                meshes: vec![16],
                 flows: vec![2.0, 4.0],
                 courants: vec![0.2, 0.5, 1.0],
-                sweep: vec![0.0, 1.0, 2.0, 3.0, 4.0, 6.0, 8.0],
-                ladder_rm: vec![30.0, 100.0, 300.0, 1000.0, 3000.0],
+                sweep: vec![0.0, 2.0, 4.0, 8.0],
+                ladder_rm: vec![100.0, 300.0, 1000.0, 3000.0],
                 ladder_c: vec![1.0],
-                ladder_meshes: vec![32],
-                rt_lumped: vec![(30, 0.3), (30, 1.0)],
-                rt_exact: vec![0.3],
+                ladder_meshes: vec![16],
+                rt_lumped: vec![(30, 0.5), (30, 1.0)],
+                rt_exact: vec![0.5],
                 rt_probe: vec![],
-                rt_ppm: vec![0.3],
+                rt_ppm: vec![0.5],
                 rt_eta_lumped: vec![0.0, 0.1, 0.2, 0.4],
-                rt_eta_exact: vec![0.0, 1e-4, 1e-3, 0.01, 0.02],
+                rt_eta_exact: vec![0.0, 1e-4, 1e-3, 0.02],
                 rt_eta_ppm: vec![0.0, 0.01, 0.03],
-                row4_lumped: vec![0.3, 1.0],
-                row4_series: vec![0.3],
-                row4_exact: vec![0.3],
+                row4_lumped: vec![0.5, 1.0],
+                row4_series: vec![0.5],
+                row4_exact: vec![0.5],
                 rt_series_row3: false,
             }
         } else {
