@@ -18,6 +18,7 @@ pub mod output;
 pub mod particles;
 pub mod physics;
 pub mod projection;
+pub mod quadrature;
 pub mod scene;
 pub mod shapes;
 pub mod simulation;

@@ -100,8 +100,10 @@ fn eulerian_remap_diffuses_the_contact_with_the_flow_speed() {
     };
     let p = at_transits(&ppm8);
     assert!(p[0] == 0.0 && p[1] > 0.1 && p[2] > p[1], "ppm Delta_B after each transit {p:?}");
+    // FLIP stays five orders below: 4.6e-6 after the first transit with the exact start (whose
+    // moments reproduce the sharp cell averages), 2e-7 after the second.
     let f = at_transits(&flip8);
-    assert!(f.iter().all(|v| *v < 1e-6), "flip Delta_B after each transit {f:?}");
+    assert!(f.iter().all(|v| *v < 1e-5), "flip Delta_B after each transit {f:?}");
     // FLIP: no growth at either speed.
     assert!((growth(&flip8) - 1.0).abs() < 0.05 && (growth(&flip16) - 1.0).abs() < 0.05);
     // Both record their cost.

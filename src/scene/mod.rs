@@ -20,6 +20,11 @@ pub trait InitialCondition: Sync {
     fn field(&self, _x: [f64; 2]) -> [f64; 3] {
         [0.0; 3]
     }
+    /// The vector potential A_z of the in-plane field, B = curl(A_z z), where the scene has one
+    /// (the exact cell averages of B then come from line integrals of A_z, Stokes).
+    fn potential(&self, _x: [f64; 2]) -> Option<f64> {
+        None
+    }
     /// Whether the pressure is to be set in discrete hydrostatic balance with gravity.
     fn hydrostatic(&self) -> bool {
         false

@@ -21,6 +21,7 @@ use flipmhd::error::{InputError, Place, Trouble};
 use flipmhd::initial::seed_particles;
 use flipmhd::mesh::Mesh;
 use flipmhd::particles::{CellIndex, Particles, Seeding, SortScratch};
+use flipmhd::quadrature::integrate_initial;
 use flipmhd::scene::{params_table, parse_table, InitialCondition, Settings};
 use flipmhd::shapes::MAX_ORDER;
 use flipmhd::state::{GridState, Vec3Field};
@@ -45,6 +46,21 @@ pub enum Inverse {
     Series,
 }
 
+/// Relative tolerance of the least-norm solve of the exact initial moments.
+pub const INIT_TOL: f64 = 1e-13;
+
+/// How FLIP's initial particle moments are set.
+#[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "lowercase")]
+pub enum InitMoments {
+    /// The least-norm solution of Eq. 21 whose grid magnetization is the exact cell average of
+    /// the initial field (issue 11).
+    #[default]
+    Exact,
+    /// mu_p = B(x_p) V_p, the field at the particle (the paper's start, Fig. 1).
+    Interpolated,
+}
+
 /// FLIP's own `[method]` keys.
 #[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
 #[serde(deny_unknown_fields, default)]
@@ -61,11 +77,21 @@ pub struct Options {
     pub cg_tol: f64,
     /// Number of terms of the series inverse.
     pub series_terms: usize,
+    pub init_moments: InitMoments,
 }
 
 impl Default for Options {
     fn default() -> Self {
-        Options { ppc: [3, 3], jitter: 0.0, seed: 1, order: 2, inverse: Inverse::Lumped, cg_tol: 1e-10, series_terms: 2 }
+        Options {
+            ppc: [3, 3],
+            jitter: 0.0,
+            seed: 1,
+            order: 2,
+            inverse: Inverse::Lumped,
+            cg_tol: 1e-10,
+            series_terms: 2,
+            init_moments: InitMoments::Exact,
+        }
     }
 }
 
@@ -130,8 +156,6 @@ pub struct Flip {
     b_dot_q: Vec<f64>,
     /// Moment increments per particle from the series or exact inverse.
     dmu: [Vec<f64>; 3],
-    /// Whether the particle internal energies currently include e_p.
-    carrying: bool,
     negative_now: usize,
     negative_max: usize,
     negative_events: usize,
@@ -159,7 +183,6 @@ impl Flip {
             delta_mv_lumped: Vec3Field::default(),
             b_dot_q: Vec::new(),
             dmu: [Vec::new(), Vec::new(), Vec::new()],
-            carrying: false,
             negative_now: 0,
             negative_max: 0,
             negative_events: 0,
@@ -190,6 +213,44 @@ impl Flip {
         } else {
             cell_mass(ctx.mesh, self.order, p, &self.index, grid, &mut self.transfer);
         }
+    }
+
+    /// Add `sign` times the particle magnetic energy e_p = mu_p . B_p / (2 m_p) (Eq. 31a), with
+    /// B_p interpolated from the grid's B, to the particle internal energies.
+    fn magnetic_energy(&mut self, mesh: &Mesh, grid: &GridState, sign: f64) {
+        let (b, order) = (&grid.b, self.order);
+        let p = &mut self.particles;
+        (&mut p.eint, &p.xi, &p.eta, &p.mass, (&p.mux, &p.muy, &p.muz)).into_par_iter().for_each(|(e, &xi, &eta, &m, (mx, my, mz))| {
+            let bp = interpolate_cells(mesh, order, xi, eta, [&b.x, &b.y, &b.z]);
+            *e += sign * (0.5 * (mx * bp[0] + my * bp[1] + mz * bp[2]) / m);
+        });
+    }
+
+    /// Initial moments whose grid magnetization is the exact cell average of the field: the
+    /// least-norm solution of sum_p mu_p S_pc = int_c B dV (Eq. 21) weighted by the particle
+    /// volumes, mu_p = V_p sum_c S_pc l_c.
+    fn exact_moments(&mut self, ctx: &Ctx, init: &dyn InitialCondition) -> Result<(), InputError> {
+        let exact = integrate_initial(ctx.mesh, init, ctx.physics)?;
+        let p = &self.particles;
+        let mut out = vec![0.0; p.len()];
+        let mut moments = [Vec::new(), Vec::new(), Vec::new()];
+        for (d, r) in [&exact.flux.x, &exact.flux.y, &exact.flux.z].into_iter().enumerate() {
+            if r.iter().all(|v| *v == 0.0) {
+                moments[d] = vec![0.0; p.len()];
+                continue;
+            }
+            let report = self.least_norm.solve(ctx.mesh, self.order, p, &self.index, &|k| p.volume[k], r, INIT_TOL, &mut out);
+            if !report.converged && report.relative_residual > 10.0 * INIT_TOL {
+                return Err(InputError::new(format!(
+                    "scene: the exact initial moments did not converge (relative residual {:.2e})",
+                    report.relative_residual
+                )));
+            }
+            moments[d] = out.iter().zip(&p.volume).map(|(l, v)| l * v).collect();
+        }
+        let [mx, my, mz] = moments;
+        (self.particles.mux, self.particles.muy, self.particles.muz) = (mx, my, mz);
+        Ok(())
     }
 
     /// Cell specific internal energy from the particles (Eq. 7a, mass-weighted).
@@ -286,6 +347,9 @@ impl Backend for Flip {
         self.delta_mv = Vec3Field::zeros(nc);
         self.delta_mv_lumped = Vec3Field::zeros(nc);
         self.b_dot_q = vec![0.0; nc];
+        if ctx.physics.field.any() && self.options.init_moments == InitMoments::Exact {
+            self.exact_moments(ctx, init)?;
+        }
         self.gather(ctx, grid);
         self.internal_energy(ctx, grid);
         Ok(())
@@ -312,7 +376,13 @@ impl Backend for Flip {
         Ok(())
     }
 
-    fn start(&mut self, _ctx: &Ctx, _grid: &GridState) {}
+    /// From the start on, the particles carry their magnetic energy e_p (Eq. 31a) in their
+    /// internal energy, as after every grid -> particle step (Sec. IV.B).
+    fn start(&mut self, ctx: &Ctx, grid: &GridState) {
+        if ctx.physics.field.any() {
+            self.magnetic_energy(ctx.mesh, grid, 1.0);
+        }
+    }
 
     fn to_grid(&mut self, ctx: &Ctx, grid: &mut GridState) -> Result<(), Trouble> {
         self.gather(ctx, grid);
@@ -324,14 +394,8 @@ impl Backend for Flip {
     fn projected(&mut self, ctx: &Ctx, grid: &mut GridState) -> Result<(), Trouble> {
         let (mesh, order) = (ctx.mesh, self.order);
         let field = ctx.physics.field.any();
-        if field && self.carrying {
-            let b = &grid.b;
-            let p = &mut self.particles;
-            (&mut p.eint, &p.xi, &p.eta, &p.mass, (&p.mux, &p.muy, &p.muz)).into_par_iter().for_each(|(e, &xi, &eta, &m, (mx, my, mz))| {
-                let bp = interpolate_cells(mesh, order, xi, eta, [&b.x, &b.y, &b.z]);
-                *e -= 0.5 * (mx * bp[0] + my * bp[1] + mz * bp[2]) / m;
-            });
-            self.carrying = false;
+        if field {
+            self.magnetic_energy(mesh, grid, -1.0);
         }
         self.internal_energy(ctx, grid);
         let negative = self.particles.eint.par_iter().filter(|e| **e < 0.0).count();
@@ -386,7 +450,6 @@ impl Backend for Flip {
                 *y = q[1];
             },
         );
-        self.carrying = field;
         Ok(())
     }
 

@@ -23,7 +23,7 @@ fn keys_resolve_with_every_default_and_read_back() {
     assert_eq!((o.inverse, o.ppc, o.order, o.series_terms), (Inverse::Series, [2, 4], 2, 2));
     let backend = FlipMethod.build(&s.method.keys, &s).unwrap();
     let resolved = backend.options();
-    assert_eq!(resolved.len(), 7, "{resolved:?}");
+    assert_eq!(resolved.len(), 8, "{resolved:?}");
     assert_eq!(Options::parse(&resolved, &s).unwrap(), o);
 }
 

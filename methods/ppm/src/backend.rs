@@ -16,13 +16,10 @@ use crate::remap::{CellField, Parity, Remap, RemapOptions};
 use flipmhd::backend::{Backend, BackendArrays, Ctx, Method, Moved};
 use flipmhd::diagnostics::{grid_totals, Totals};
 use flipmhd::error::{InputError, Trouble};
-use flipmhd::initial::seed_particles;
 use flipmhd::mesh::{Geometry, Mesh};
-use flipmhd::particles::{CellIndex, Seeding, SortScratch};
+use flipmhd::quadrature::integrate_initial;
 use flipmhd::scene::{params_table, parse_table, InitialCondition, Settings};
-use flipmhd::shapes::MAX_ORDER;
 use flipmhd::state::GridState;
-use flipmhd::transfer::{cell_internal_energy, cell_mass_magnetization, vertex_moments, TransferScratch};
 use serde::{Deserialize, Serialize};
 
 /// What the PPM remap does with the kinetic and magnetic energy it loses.
@@ -37,42 +34,18 @@ pub enum RemapEnergy {
 }
 
 /// PPM's own `[method]` keys.
-#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[derive(Clone, Debug, Default, Deserialize, Serialize, PartialEq)]
 #[serde(deny_unknown_fields, default)]
 pub struct Options {
     /// Contact steepening of the cell reconstruction.
     pub steepening: bool,
     pub remap_energy: RemapEnergy,
-    /// The particles whose interpolation gives the initial grid (the same start as FLIP's):
-    /// per cell along each direction, lattice jitter and its seed, B-spline order.
-    pub ppc: [usize; 2],
-    pub jitter: f64,
-    pub seed: u64,
-    pub order: usize,
-}
-
-impl Default for Options {
-    fn default() -> Self {
-        Options { steepening: false, remap_energy: RemapEnergy::Total, ppc: [3, 3], jitter: 0.0, seed: 1, order: 2 }
-    }
 }
 
 impl Options {
-    /// Parse and check the keys (unknown ones are bad input naming them) for a scene.
-    pub fn parse(keys: &toml::Table, settings: &Settings) -> Result<Options, InputError> {
-        let o: Options = parse_table("method", keys)?;
-        let bad = |msg: String| Err(InputError::new(msg));
-        if o.ppc[0] < 1 || o.ppc[1] < 1 {
-            return bad(format!("method.ppc = {:?} needs at least one particle per direction", o.ppc));
-        }
-        if !(0.0..0.5).contains(&o.jitter) {
-            return bad(format!("method.jitter = {} must lie in [0, 0.5)", o.jitter));
-        }
-        if o.order > MAX_ORDER {
-            return bad(format!("method.order = {} must be 0, 1 or 2", o.order));
-        }
-        settings.require_cells(o.order + 1, &format!("B-spline order {}", o.order))?;
-        Ok(o)
+    /// Parse and check the keys (unknown ones are bad input naming them).
+    pub fn parse(keys: &toml::Table, _settings: &Settings) -> Result<Options, InputError> {
+        parse_table("method", keys)
     }
 }
 
@@ -186,21 +159,25 @@ impl Backend for Ppm {
         params_table(&self.options)
     }
 
-    /// The initial grid is built exactly as FLIP's first one (particles seeded and
-    /// interpolated with the same shapes), so both methods start from the same state; the
-    /// vertex masses are then the dual masses of the cells.
+    /// The exact initial state (issue 11): cell mass, internal energy and magnetization from
+    /// the integrals of the initial condition over each cell, vertex velocity the mass-weighted
+    /// mean over each dual cell; the vertex masses are the quarter-sums of the cell masses, the
+    /// dual cells the remap moves.
     fn initialize(&mut self, ctx: &Ctx, init: &dyn InitialCondition, grid: &mut GridState) -> Result<(), InputError> {
         let (mesh, geom) = (ctx.mesh, ctx.geom);
-        let m = &self.options;
-        let seeding = Seeding { per_cell: m.ppc, jitter: m.jitter, seed: m.seed };
-        let mut p = seed_particles(mesh, geom, m.order, init, ctx.physics, seeding)?;
-        let mut index = CellIndex::default();
-        p.sort_by_cell(mesh.ncells(), &mut index, &mut SortScratch::default());
-        let mut scratch = TransferScratch::default();
-        vertex_moments(mesh, &p, &index, grid, &mut scratch);
-        cell_mass_magnetization(mesh, geom, m.order, &p, &index, grid, &mut scratch);
-        cell_internal_energy(mesh, m.order, &p, &index, grid, &mut scratch);
+        let exact = integrate_initial(mesh, init, ctx.physics)?;
+        for c in 0..mesh.ncells() {
+            grid.cmass[c] = exact.mass[c];
+            grid.eint[c] = exact.internal[c] / exact.mass[c];
+            let f = exact.flux.get(c);
+            grid.m.set(c, [f[0] / geom.volume[c], f[1] / geom.volume[c], f[2] / geom.volume[c]]);
+        }
+        for v in 0..mesh.nvertices() {
+            let (p, m) = (exact.momentum.get(v), exact.vertex_mass[v]);
+            grid.u.set(v, [p[0] / m, p[1] / m, p[2] / m]);
+        }
         dual_masses(mesh, grid);
+        let m = &self.options;
         let (nc, nv) = (mesh.ncells(), mesh.nvertices());
         let reconstruction = Reconstruction { monotone: true, contact_steepening: m.steepening };
         self.remap = Some(Remap::new(mesh.topo.clone(), RemapOptions { cells: reconstruction, velocity: Reconstruction::default() }));

@@ -142,6 +142,9 @@ impl InitialCondition for FieldLoopScene {
         let a = self.p.amplitude / r;
         [-a * dy, a * dx, 0.0]
     }
+    fn potential(&self, x: [f64; 2]) -> Option<f64> {
+        Some(self.potential(x, 0.0))
+    }
 }
 
 impl Scene for FieldLoopScene {
