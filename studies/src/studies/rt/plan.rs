@@ -17,7 +17,8 @@ pub const FIG_FIELD: f64 = 0.262;
 /// Initial interface velocity (units of sqrt(g/k)) of the figure runs: large enough that the
 /// spike forms by kAt = 4.67 and the Lagrangean mesh is strongly distorted, but still convex,
 /// at kAt = 2.8.
-pub const FIG_AMPLITUDE: f64 = 0.06;
+/// (From the exact start, 0.06 lets PPM's Lagrangean mesh lose convexity at t = 5.25, kAt = 2.69.)
+pub const FIG_AMPLITUDE: f64 = 0.05;
 /// The time step of every rt run here (dt_max of rt.toml; the material Courant limit is larger).
 pub const FIG_DT: f64 = 0.05;
 /// Table I runs: amplitude and fit window [t0, t1]. The fast rows (1-2) start at 1e-4 and are
