@@ -15,20 +15,25 @@
 //! Step 4 (convection): the mesh returns to its Eulerian place and each particle is located on
 //! it again.
 
-use flipmhd::backend::{Backend, BackendArrays, Ctx, Method, Moved, ParticleArrays};
-use flipmhd::diagnostics::{Sum, Totals};
-use flipmhd::error::{InputError, Place, Trouble};
-use flipmhd::initial::seed_particles;
-use flipmhd::mesh::Mesh;
-use flipmhd::particles::{CellIndex, Particles, Seeding, SortScratch};
-use flipmhd::quadrature::integrate_initial;
-use flipmhd::scene::{params_table, parse_table, InitialCondition, Settings};
-use flipmhd::shapes::MAX_ORDER;
-use flipmhd::state::{GridState, Vec3Field};
-use flipmhd::transfer::{
+pub mod particles;
+pub mod seed;
+pub mod shapes;
+pub mod transfer;
+
+use crate::particles::{CellIndex, Particles, Seeding, SortScratch};
+use crate::seed::seed_particles;
+use crate::shapes::MAX_ORDER;
+use crate::transfer::{
     cell_internal_energy, cell_mass, cell_mass_magnetization, gather_cells, interpolate_cells, interpolate_vertices, vertex_moments,
     LeastNorm, TransferScratch,
 };
+use flipmhd::backend::{Backend, BackendArrays, Ctx, Method, Moved, ParticleArrays};
+use flipmhd::diagnostics::{Sum, Totals};
+use flipmhd::error::{InputError, Place, Trouble};
+use flipmhd::mesh::Mesh;
+use flipmhd::quadrature::integrate_initial;
+use flipmhd::scene::{params_table, parse_table, InitialCondition, Settings};
+use flipmhd::state::{GridState, Vec3Field};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 

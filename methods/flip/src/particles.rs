@@ -1,7 +1,7 @@
 //! FLIP particles as structure-of-arrays: mass, velocity, specific internal energy, magnetic
 //! moment, natural coordinates and physical position, kept sorted by cell.
 
-use crate::mesh::Mesh;
+use flipmhd::mesh::Mesh;
 
 /// How particles are seeded in each cell.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -7,11 +7,11 @@
 //! fixed order (class by class, particle by particle): the sums do not depend on the number
 //! of threads. Particles must be sorted by cell ([`crate::particles::Particles::sort_by_cell`]).
 
-use crate::mesh::{Axis, Geometry, Mesh, Topology};
 use crate::particles::{CellIndex, Particles};
 use crate::shapes::{reach, vertex_weights, CellStencil};
-use crate::solvers::{conjugate_gradient, CgReport, CgScratch};
-use crate::state::GridState;
+use flipmhd::mesh::{Axis, Geometry, Mesh, Topology};
+use flipmhd::solvers::{conjugate_gradient, CgReport, CgScratch};
+use flipmhd::state::GridState;
 use rayon::prelude::*;
 
 /// Classes of indices along one axis whose members are at least `spacing` apart (cyclically

@@ -3,8 +3,8 @@
 //! trip, the approximate inverse of Eq. 24 smooths it, and both conserve the total moment.
 
 use flipmhd::mesh::{Boundaries, Geometry, Mesh, Side};
-use flipmhd::particles::{CellIndex, Particles, Seeding, SortScratch};
-use flipmhd::transfer::{gather_cells, interpolate_cells, LeastNorm, TransferScratch};
+use flipmhd_flip::particles::{CellIndex, Particles, Seeding, SortScratch};
+use flipmhd_flip::transfer::{gather_cells, interpolate_cells, LeastNorm, TransferScratch};
 use rand::{RngExt, SeedableRng};
 
 struct Setup {

@@ -8,7 +8,7 @@
 //! same weights that carry a particle with the moving mesh, so that the grid momentum and the
 //! particle displacements agree exactly.
 
-use crate::mesh::Axis;
+use flipmhd::mesh::Axis;
 
 /// Largest supported B-spline order.
 pub const MAX_ORDER: usize = 2;
