@@ -7,7 +7,7 @@ use crate::study::Snapshot;
 use flipmhd::mesh::Mesh;
 
 /// A uniform snapshot mesh: cells, lower corner, lengths and spacing.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Layout {
     pub nx: usize,
     pub ny: usize,

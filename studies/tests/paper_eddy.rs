@@ -18,7 +18,12 @@ fn study() -> &'static (PathBuf, Value) {
         let ctx = Context { quick: true, out: out.clone(), progress: false };
         execute(study, &ctx).expect("the eddy study runs");
         let text = std::fs::read_to_string(out.join("summary.json")).expect("summary.json written");
-        (out, serde_json::from_str(&text).expect("summary.json parses"))
+        let summary: Value = serde_json::from_str(&text).expect("summary.json parses");
+        // The findings, with the claims and the cases' cost beside them.
+        let mut findings = summary["findings"].clone();
+        findings["claims"] = summary["claims"].clone();
+        findings["cost"] = summary["cost"].clone();
+        (out, findings)
     })
 }
 
@@ -126,7 +131,9 @@ fn figures_data_and_claims_are_written() {
             assert!(p.is_file() && std::fs::metadata(&p).unwrap().len() > 100, "missing or empty {}", p.display());
         }
     }
-    assert!(dir.join("mesh_sensitivity.csv").is_file());
+    for table in ["mesh_sensitivity", "frame_difference", "symmetry_error", "resolution_ladder"] {
+        assert!(dir.join(format!("{table}.csv")).is_file(), "missing {table}.csv");
+    }
     let report = std::fs::read_to_string(dir.join("REPORT.md")).unwrap();
     assert!(report.contains("fig10_field_lines.png") && report.contains("| Paper's statement |"));
     let claims = s["claims"].as_array().expect("claims");
@@ -137,8 +144,8 @@ fn figures_data_and_claims_are_written() {
         }
     }
     // Costs and run counts.
+    assert!(s["cost"].as_object().is_some_and(|c| !c.is_empty() && c.values().all(|v| v["wall_s"].as_f64().is_some_and(|w| w > 0.0))));
     for run in ["flip_stationary", "flip_moving", "ppm_stationary", "ppm_moving"] {
-        assert!(num(s, &["runs", run, "wall_s"]) > 0.0);
         assert!(num(s, &["runs", run, "steps"]) > 50.0);
         assert!((num(s, &["runs", run, "t_end"]) - 12.5).abs() < 1e-9, "{run} did not finish the revolution");
     }

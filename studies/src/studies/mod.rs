@@ -10,12 +10,12 @@ pub mod rt;
 pub mod stiff;
 pub mod work_precision;
 
-use crate::study::{Entry, Legacy, Typed};
+use crate::study::{Entry, Typed};
 
 static STUDIES: &[&dyn Entry] = &[
     &Typed(contact::Contact),
     &Typed(rt::Rt),
-    &Legacy(eddy::Eddy),
+    &Typed(eddy::Eddy),
     &Typed(stiff::Stiff),
     &Typed(diffusion::Diffusion),
     &Typed(galilean::Galilean),
