@@ -12,7 +12,7 @@ use plotters::prelude::*;
 use super::axis::{Axis, Coord, Span};
 use super::clip::{clip_polyline, Polyline, Rect};
 use super::legend::{self, Dash, Entry, Look, Marker, MarkerElement, AUTO_MARKERS, MARKER_SIZE};
-use super::{centered_text, invalid_input, is_finite, palette, require_label, save, text_size, Draw, FONT};
+use super::{draw_title, invalid_input, is_finite, palette, require_label, save, text_size, Draw, FONT};
 
 /// What a [`Series`] stands for.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -447,7 +447,7 @@ impl Draw for Prepared<'_> {
         root.fill(&WHITE)?;
         let (title, rest) = root.split_vertically(self.title_height());
         if !self.plot.title.is_empty() {
-            centered_text(&title, &self.plot.title, (FONT, 19))?;
+            draw_title(&title, &self.plot.title, FontStyle::Normal)?;
         }
         let (_, h) = rest.dim_in_pixel();
         let (plot, legend_area) = rest.split_vertically(h - self.legend.2);

@@ -17,7 +17,7 @@ use super::axis::Span;
 use super::clip::{clip_polygon, clip_polyline, Polyline, Rect};
 use super::color::{ColorScale, Painter};
 use super::legend::{self, Dash, Entry, Look, Marker};
-use super::{centered_text, draw_error, invalid_input, is_finite, palette, require_label, save, Draw, FONT};
+use super::{centered_text, draw_error, draw_title, invalid_input, is_finite, palette, require_label, save, Draw, FONT};
 
 /// One panel of a [`MapFigure`].
 #[derive(Clone, Debug, PartialEq)]
@@ -416,7 +416,7 @@ impl Draw for Prepared<'_> {
         root.fill(&WHITE)?;
         let (title_area, rest) = root.split_vertically(self.title_height());
         if !self.figure.title.is_empty() {
-            centered_text(&title_area, &self.figure.title, (FONT, 19).into_font().style(FontStyle::Bold))?;
+            draw_title(&title_area, &self.figure.title, FontStyle::Bold)?;
         }
         let (panels, key) = rest.split_vertically(PANEL_TITLE_HEIGHT + self.body_height());
         for k in 0..self.figure.panels.len() {

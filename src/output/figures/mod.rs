@@ -178,6 +178,21 @@ fn text_size(text: &str, font: &FontDesc) -> (u32, u32) {
     font.box_size(text).unwrap_or((8 * text.len() as u32, 14))
 }
 
+/// The largest font size up to `size` at which `text` fits in `width` pixels (at least 11).
+fn fitting_size(text: &str, style: FontStyle, size: u32, width: u32) -> u32 {
+    (11..=size).rev().find(|&s| text_size(text, &FontDesc::new(FontFamily::Name(FONT), f64::from(s), style)).0 <= width).unwrap_or(11)
+}
+
+/// Draws a figure title centred in `area`, shrunk to fit its width.
+fn draw_title<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, text: &str, style: FontStyle) -> DrawResult<(), DB> {
+    let (w, _) = area.dim_in_pixel();
+    let size = fitting_size(text, style, TITLE_FONT, w.saturating_sub(16));
+    centered_text(area, text, (FONT, size).into_font().style(style))
+}
+
+/// Font size of figure titles.
+const TITLE_FONT: u32 = 19;
+
 fn is_finite(p: (f64, f64)) -> bool {
     p.0.is_finite() && p.1.is_finite()
 }
