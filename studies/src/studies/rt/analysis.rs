@@ -1,20 +1,84 @@
 //! Findings of the rt study (no I/O): Table I's growth rates, their convergence with the mesh,
 //! the resistivity scan, the energy error, and the numbers of Figs. 5-8.
 
-use super::plan::{self, Case, Purpose, Variant, Window, ATWOOD, FIG_AMPLITUDE, FIG_DT, KA, LINEAR_LIMIT, NX, PAPER, ROWS};
+use super::plan::{self, Case, Growth, Purpose, Variant, ATWOOD, FIG_AMPLITUDE, FIG_DT, KA, LINEAR_LIMIT, NX, PAPER, ROWS};
 use super::run::{CaseResult, Frame};
-use crate::study::{log_crossing, log_slope, Done};
+use crate::study::{fit, log_crossing, Done};
 use flipmhd::scene::generators::rt_growth_rate;
 use serde::Serialize;
 use std::f64::consts::PI;
 
-/// A growth-rate fit: rates of sqrt(enstrophy) and sqrt(kinetic energy) over [t0, t1].
+/// A growth rate of sqrt(E) (half the least-squares slope of ln E) over [t0, t1], with its
+/// standard error from the residuals.
 #[derive(Clone, Copy, Debug, Serialize)]
-pub struct Fit {
-    pub enstrophy: f64,
-    pub kinetic: f64,
+pub struct Rate {
+    pub value: f64,
+    pub se: f64,
     pub t0: f64,
     pub t1: f64,
+}
+
+impl Rate {
+    /// The rate of `samples` over [t0, t1]; NaN with fewer than three points.
+    pub fn of(samples: &[(f64, f64)], t0: f64, t1: f64) -> Rate {
+        let line = fit::log_line(samples, t0, t1).filter(|l| l.n >= 3);
+        line.map_or(Rate { value: f64::NAN, se: f64::NAN, t0, t1 }, |l| Rate { value: 0.5 * l.slope, se: 0.5 * l.slope_se, t0, t1 })
+    }
+
+    /// Whether the rate is a measurement: at least twice its standard error.
+    pub fn measured(&self) -> bool {
+        self.value.abs() >= 2.0 * self.se
+    }
+}
+
+/// How the window of a fit was chosen.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum WindowRule {
+    /// The longest stretch of the linear phase on which a perfect run of the discretisation
+    /// (the discrete theory's replay of the same start) grows at its fastest mode's rate
+    /// within [`SETTLE_TOL`] locally (over [`LOCAL_SPAN`]): the same rule for every method.
+    Settled,
+    /// The class's fixed window, ended early at the end of the linear phase: runs without a
+    /// discrete theory (no remap, a physical resistivity) or whose perfect run does not settle
+    /// (a neutral discretisation: nothing grows).
+    Fixed,
+}
+
+/// A perfect run of the discretisation has settled where its local rate is within this of
+/// the mode's.
+pub const SETTLE_TOL: f64 = 2e-3;
+/// The span of the local rate.
+pub const LOCAL_SPAN: f64 = 1.0;
+/// A settled window is at least this long.
+pub const MIN_WINDOW: f64 = 2.0;
+
+/// A growth run's rates: the headline window (its rule), and the class's fixed window.
+#[derive(Clone, Copy, Debug, Serialize)]
+pub struct Fit {
+    /// sqrt(enstrophy) (Eq. 38) and sqrt(kinetic energy) over the headline window.
+    pub enstrophy: Rate,
+    pub kinetic: Rate,
+    pub rule: WindowRule,
+    /// sqrt(enstrophy) over the fixed window of the class (the former study's reading).
+    pub fixed: Rate,
+    /// sqrt(enstrophy) from the window's start to the end of the linear phase.
+    pub to_linear_end: Rate,
+    /// The discrete theory's rate, and what its perfect run reads on the headline and on
+    /// the fixed window (None without a discrete theory).
+    pub discrete: Option<f64>,
+    pub perfect: Option<f64>,
+    pub perfect_fixed: Option<f64>,
+    /// The discrete theory does not grow (its fastest mode grows less than e-fold over the
+    /// run): the fit then reads the window, not a growth, and is reported as a bound.
+    pub not_growing: bool,
+}
+
+impl Fit {
+    /// The headline rate's error against the discrete theory (relative).
+    pub fn against_discrete(&self) -> f64 {
+        self.discrete.map_or(f64::NAN, |d| self.enstrophy.value / d - 1.0)
+    }
 }
 
 /// One row of Table I at 30 x 15.
@@ -43,9 +107,14 @@ impl TableRow {
         }
     }
 
-    /// The enstrophy rate of a variant, NaN where it was not run.
+    /// The headline enstrophy rate of a variant, NaN where it was not run.
     pub fn rate(&self, v: Variant) -> f64 {
-        self.fit(v).map_or(f64::NAN, |f| f.enstrophy)
+        self.fit(v).map_or(f64::NAN, |f| f.enstrophy.value)
+    }
+
+    /// The discrete theory of a variant, NaN without one.
+    pub fn discrete(&self, v: Variant) -> f64 {
+        self.fit(v).and_then(|f| f.discrete).unwrap_or(f64::NAN)
     }
 }
 
@@ -58,8 +127,7 @@ pub struct Resolution {
     pub ny: usize,
     pub theory_k: f64,
     pub theory_kprime: f64,
-    pub enstrophy: f64,
-    pub kinetic: f64,
+    pub fit: Fit,
     /// (enstrophy rate - theory_kprime) / theory_kprime.
     pub error_rel: f64,
 }
@@ -77,10 +145,10 @@ pub struct ErrorRatios {
 /// which other variants reach FLIP's eta = 0 rate, as magnetic Reynolds numbers.
 #[derive(Clone, Debug, Serialize)]
 pub struct Resistivity {
-    /// (eta, enstrophy rate), eta = 0 first.
-    pub flip: Vec<(f64, f64)>,
-    pub ppm: Vec<(f64, f64)>,
-    pub flip_exact: Vec<(f64, f64)>,
+    /// (eta, enstrophy rate on the scan's fixed window), eta = 0 first.
+    pub flip: Vec<(f64, Rate)>,
+    pub ppm: Vec<(f64, Rate)>,
+    pub flip_exact: Vec<(f64, Rate)>,
     pub eta_double_flip: f64,
     pub eta_equivalent_flip_exact: f64,
     pub eta_equivalent_ppm: f64,
@@ -161,15 +229,32 @@ pub struct Curves {
     pub ppm_lag: Frame,
 }
 
+/// A perfect run's reading of a window (relative to its discrete theory), by start.
+#[derive(Clone, Debug, Serialize)]
+pub struct StartReading {
+    pub field: f64,
+    pub method: Variant,
+    pub discrete: f64,
+    /// (t0, t1, velocity start's reading / discrete, displacement start's / discrete).
+    pub windows: Vec<(f64, f64, f64, f64)>,
+}
+
+/// The windows of [`StartReading`]: early ones, the fixed window of rows 1-2, a late one.
+pub const START_WINDOWS: [[f64; 2]; 5] = [[0.0, 2.0], [1.0, 3.0], [2.0, 5.0], [4.0, 8.0], [6.0, 12.0]];
+
 /// Everything the report says.
 #[derive(Clone, Debug, Serialize)]
 pub struct Findings {
     pub quick: bool,
-    /// Start amplitudes and fit windows of rows 1-2 and of rows 3-4 (and the resistivity
-    /// scan); every window also ends where sqrt(enstrophy) first exceeds `linear_limit`.
-    pub fit_rows_1_2: Window,
-    pub fit_rows_3_4: Window,
+    /// Start amplitudes, end times and fixed windows of rows 1-2, rows 3-4 and the
+    /// resistivity scan; every window ends where sqrt(enstrophy) first exceeds `linear_limit`.
+    pub rows_1_2: Growth,
+    pub rows_3_4: Growth,
+    pub scan: Growth,
     pub linear_limit: f64,
+    pub settle_tol: f64,
+    pub local_span: f64,
+    pub min_window: f64,
     pub resolutions: Vec<usize>,
     pub table1: Vec<TableRow>,
     pub resolution: Vec<Resolution>,
@@ -177,6 +262,8 @@ pub struct Findings {
     pub row2_over_row4_flip: f64,
     pub row4_over_row2_flip: f64,
     pub resistivity: Resistivity,
+    /// What a start and a window do to a perfect run's reading (rows 1-2 at 30 x 15).
+    pub starts: Vec<StartReading>,
     pub energy: Energy,
     pub figures: FigureNumbers,
     #[serde(skip)]
@@ -189,12 +276,9 @@ impl Findings {
         self.table1[r].rate(v)
     }
 
-    /// The enstrophy and kinetic rates of rows 1-2 on an nx mesh.
-    pub fn resolved(&self, field: f64, method: Variant, nx: usize) -> (f64, f64) {
-        self.resolution
-            .iter()
-            .find(|e| e.field == field && e.method == method && e.nx == nx)
-            .map_or((f64::NAN, f64::NAN), |e| (e.enstrophy, e.kinetic))
+    /// The fit of rows 1-2 on an nx mesh.
+    pub fn resolved(&self, field: f64, method: Variant, nx: usize) -> Option<&Fit> {
+        self.resolution.iter().find(|e| e.field == field && e.method == method && e.nx == nx).map(|e| &e.fit)
     }
 }
 
@@ -203,13 +287,72 @@ pub fn theory(field: f64, ny: Option<usize>) -> f64 {
     rt_growth_rate(ATWOOD, field, ny)
 }
 
-/// Fit a growth run over the window of its row class, ended early where sqrt(enstrophy)
-/// exceeds the linear limit.
-pub fn fit(r: &CaseResult, fast: bool) -> Fit {
-    let Window { t0, t1, .. } = Window::of(fast);
-    let (t, e, k) = (&r.t, &r.enstrophy, &r.e_kin);
-    let t1 = t.iter().zip(e).find(|(&t, &e)| t > t0 && e.sqrt() > LINEAR_LIMIT).map_or(t1, |(&t, _)| t.min(t1));
-    Fit { enstrophy: 0.5 * log_slope(&r.samples(e), t0, t1), kinetic: 0.5 * log_slope(&r.samples(k), t0, t1), t0, t1 }
+/// The last sample before sqrt(E) first exceeds the linear limit (the run's last sample if
+/// it never does).
+fn linear_end(samples: &[(f64, f64)]) -> f64 {
+    let mut last = samples.first().map_or(0.0, |p| p.0);
+    for p in samples {
+        if p.1.sqrt() > LINEAR_LIMIT {
+            break;
+        }
+        last = p.0;
+    }
+    last
+}
+
+/// The longest stretch of consecutive samples up to `end` (the later one of equal length),
+/// at least MIN_WINDOW long, on which the perfect run's local rate (its fit over LOCAL_SPAN
+/// about each sample) is within SETTLE_TOL of the discrete rate.
+fn settled_window(perfect: &[(f64, f64)], rate: f64, end: f64) -> Option<(f64, f64)> {
+    let (first, last) = (perfect.first()?.0, perfect.last()?.0);
+    let h = 0.5 * LOCAL_SPAN;
+    let settled =
+        |t: f64| t - h >= first && t + h <= last && t <= end && (Rate::of(perfect, t - h, t + h).value / rate - 1.0).abs() < SETTLE_TOL;
+    let mut best: Option<(f64, f64)> = None;
+    let mut open: Option<f64> = None;
+    for (k, p) in perfect.iter().enumerate() {
+        let ok = settled(p.0);
+        if ok && open.is_none() {
+            open = Some(p.0);
+        }
+        let closes = open.is_some() && (!ok || k + 1 == perfect.len());
+        if closes {
+            let t1 = if ok { p.0 } else { perfect[k - 1].0 };
+            let t0 = open.take().expect("open");
+            if best.is_none_or(|b| t1 - t0 >= b.1 - b.0) {
+                best = Some((t0, t1));
+            }
+        }
+    }
+    best.filter(|b| b.1 - b.0 >= MIN_WINDOW - 1e-9)
+}
+
+/// Fit a growth run of class `class`: the settled window where the discrete theory's
+/// perfect run settles (its end up to the end of the linear phase), else the fixed window
+/// ended at the end of the linear phase; and, beside them, the rate to the end of the linear
+/// phase from the window's start.
+pub fn fit_growth(r: &CaseResult, class: Growth) -> Fit {
+    let (e, k) = (r.samples(&r.enstrophy), r.samples(&r.e_kin));
+    let end = linear_end(&e);
+    let [f0, f1] = class.fixed;
+    let fixed = Rate::of(&e, f0, f1.min(end));
+    let perfect_samples = r.discrete.as_ref().map(|d| r.samples(&d.replay));
+    // A discretisation grows if its fastest mode grows e-fold over the run.
+    let grows = |d: &&super::run::Discrete| d.rate * class.t_end > 1.0;
+    let settled = r.discrete.as_ref().filter(grows).zip(perfect_samples.as_ref()).and_then(|(d, p)| settled_window(p, d.rate, end));
+    let (rule, t0, t1) = settled.map_or((WindowRule::Fixed, f0, f1.min(end)), |(t0, t1)| (WindowRule::Settled, t0, t1));
+    let perfect_on = |a: f64, b: f64| perfect_samples.as_ref().map(|p| Rate::of(p, a, b).value);
+    Fit {
+        enstrophy: Rate::of(&e, t0, t1),
+        kinetic: Rate::of(&k, t0, t1),
+        rule,
+        fixed,
+        to_linear_end: Rate::of(&e, t0, end),
+        discrete: r.discrete.as_ref().map(|d| d.rate),
+        perfect: perfect_on(t0, t1),
+        perfect_fixed: perfect_on(f0, f1.min(end)),
+        not_growing: r.discrete.as_ref().is_some_and(|d| !grows(&d)),
+    }
 }
 
 /// The finished cases, looked up by what they are.
@@ -248,7 +391,8 @@ pub fn analyse(done: &[Done<Case, CaseResult>]) -> Findings {
     let g = |v: Variant, r: usize| table1[r].rate(v);
     let row2_over_row4_flip = g(Variant::Flip, 1) / g(Variant::Flip, 3);
     let row4_over_row2_flip = g(Variant::Flip, 3) / g(Variant::Flip, 1);
-    let resistivity = resistivity(&cases, &table1, &options);
+    let resistivity = resistivity(&cases, &options);
+    let starts = starts(&cases);
     let (energy, energy_curves) = energy(&cases);
     let figures = figure_numbers(&cases);
     let (ff, fp) = (cases.figure(Variant::Flip, false), cases.figure(Variant::Ppm, false));
@@ -263,9 +407,13 @@ pub fn analyse(done: &[Done<Case, CaseResult>]) -> Findings {
     };
     Findings {
         quick,
-        fit_rows_1_2: plan::FAST,
-        fit_rows_3_4: plan::SLOW,
+        rows_1_2: plan::FAST,
+        rows_3_4: plan::SLOW,
+        scan: plan::SCAN,
         linear_limit: LINEAR_LIMIT,
+        settle_tol: SETTLE_TOL,
+        local_span: LOCAL_SPAN,
+        min_window: MIN_WINDOW,
         resolutions,
         table1,
         resolution,
@@ -273,6 +421,7 @@ pub fn analyse(done: &[Done<Case, CaseResult>]) -> Findings {
         row2_over_row4_flip,
         row4_over_row2_flip,
         resistivity,
+        starts,
         energy,
         figures,
         curves,
@@ -284,7 +433,8 @@ fn table(cases: &Cases) -> Vec<TableRow> {
     ROWS.iter()
         .enumerate()
         .map(|(r, &f)| {
-            let fit_of = |v: Variant| cases.table(v, r, NX).map(|c| fit(c, r < 2));
+            let class = if r < 2 { plan::FAST } else { plan::SLOW };
+            let fit_of = |v: Variant| cases.table(v, r, NX).map(|c| fit_growth(c, class));
             let need = |v: Variant| fit_of(v).expect("the plan has every Table I run");
             TableRow {
                 field: f,
@@ -308,21 +458,11 @@ fn convergence(cases: &Cases, resolutions: &[usize]) -> (Vec<Resolution>, ErrorR
         for (m, method) in [Variant::Flip, Variant::Ppm].into_iter().enumerate() {
             let mut errors = Vec::new();
             for &nx in resolutions {
-                let ft = fit(cases.table(method, r, nx).expect("the plan has every resolution run"), true);
+                let ft = fit_growth(cases.table(method, r, nx).expect("the plan has every resolution run"), plan::FAST);
                 let (th, th_p) = (theory(field, None), theory(field, Some(nx / 2)));
-                let error_rel = (ft.enstrophy - th_p) / th_p;
+                let error_rel = (ft.enstrophy.value - th_p) / th_p;
                 errors.push(error_rel.abs());
-                entries.push(Resolution {
-                    field,
-                    method,
-                    nx,
-                    ny: nx / 2,
-                    theory_k: th,
-                    theory_kprime: th_p,
-                    enstrophy: ft.enstrophy,
-                    kinetic: ft.kinetic,
-                    error_rel,
-                });
+                entries.push(Resolution { field, method, nx, ny: nx / 2, theory_k: th, theory_kprime: th_p, fit: ft, error_rel });
             }
             ratio[m][r] = errors[1] / errors[0];
         }
@@ -330,18 +470,17 @@ fn convergence(cases: &Cases, resolutions: &[usize]) -> (Vec<Resolution>, ErrorR
     (entries, ErrorRatios { flip_row1: ratio[0][0], flip_row2: ratio[0][1], ppm_row1: ratio[1][0], ppm_row2: ratio[1][1] })
 }
 
-fn resistivity(cases: &Cases, table1: &[TableRow], options: &crate::study::Options) -> Resistivity {
-    let scan = |v: Variant, list: Variant| {
-        let mut s = vec![(0.0, table1[2].rate(v))];
-        s.extend(plan::etas(options, list).iter().map(|&e| (e, fit(cases.eta(v, e), false).enstrophy)));
-        s
+fn resistivity(cases: &Cases, options: &crate::study::Options) -> Resistivity {
+    let scan = |v: Variant, list: Variant| -> Vec<(f64, Rate)> {
+        plan::etas(options, list).iter().map(|&e| (e, fit_growth(cases.eta(v, e), plan::SCAN).enstrophy)).collect()
     };
-    let g0 = table1[2].rate(Variant::Flip);
     let (flip, ppm) = (scan(Variant::Flip, Variant::Flip), scan(Variant::Ppm, Variant::Flip));
-    let flip_exact = if options.quick { Vec::new() } else { scan(Variant::Exact, Variant::Exact) };
-    let eta_double_flip = log_crossing(&flip, 2.0 * g0);
-    let eta_equivalent_flip_exact = log_crossing(&flip_exact, g0);
-    let eta_equivalent_ppm = log_crossing(&ppm, g0);
+    let flip_exact = scan(Variant::Exact, Variant::Exact);
+    let g0 = flip.first().map_or(f64::NAN, |p| p.1.value);
+    let values = |s: &[(f64, Rate)]| s.iter().map(|p| (p.0, p.1.value)).collect::<Vec<_>>();
+    let eta_double_flip = log_crossing(&values(&flip), 2.0 * g0);
+    let eta_equivalent_flip_exact = log_crossing(&values(&flip_exact), g0);
+    let eta_equivalent_ppm = log_crossing(&values(&ppm), g0);
     let lambda = 2.0 * PI; // wavelength = Ly with k = 1
     let dy = lambda / (NX / 2) as f64;
     let alfven = ROWS[2].sqrt(); // A = sqrt(0.6) sqrt(g/k)
@@ -361,6 +500,23 @@ fn resistivity(cases: &Cases, table1: &[TableRow], options: &crate::study::Optio
         ppm,
         flip_exact,
     }
+}
+
+/// What the velocity and the displacement start read on each of [`START_WINDOWS`] in a
+/// perfect run of rows 1-2 at 30 x 15 (relative to the discrete rate).
+fn starts(cases: &Cases) -> Vec<StartReading> {
+    let mut out = Vec::new();
+    for (r, &field) in ROWS.iter().enumerate().take(2) {
+        for method in [Variant::Flip, Variant::Ppm] {
+            let Some(c) = cases.table(method, r, NX) else { continue };
+            let Some(d) = c.discrete.as_ref() else { continue };
+            let (v, x) = (c.samples(&d.replay), c.samples(&d.replay_displacement));
+            let read = |s: &[(f64, f64)], [a, b]: [f64; 2]| Rate::of(s, a, b).value / d.rate;
+            let windows = START_WINDOWS.iter().map(|&w| (w[0], w[1], read(&v, w), read(&x, w))).collect();
+            out.push(StartReading { field, method, discrete: d.rate, windows });
+        }
+    }
+    out
 }
 
 /// (t, (E_tot - E_tot(0)) / (E_mag - E_mag(0))) after the first sample.

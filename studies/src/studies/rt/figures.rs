@@ -1,11 +1,11 @@
 //! The rt figures: the Table I histories and convergence, the resistivity scan, the energy
 //! error and Figs. 5-8 (heavy fluid and field lines, FLIP beside PPM).
 
-use super::analysis::Findings;
+use super::analysis::{Findings, Rate};
 use super::plan::{Variant, KA, ROWS};
 use super::run::Frame;
 use crate::study::Figure;
-use flipmhd::output::figures::{contour_lines, levels, Axis, ColorScale, Colormap, Dash, LinePlot, MapFigure, MapPanel, Series};
+use flipmhd::output::figures::{contour_lines, levels, Axis, ColorScale, Colormap, Dash, LinePlot, MapFigure, MapPanel, Marker, Series};
 
 /// Every figure of the rt report.
 pub fn figures(f: &Findings) -> Vec<Figure> {
@@ -18,11 +18,21 @@ pub fn figures(f: &Findings) -> Vec<Figure> {
 fn convergence(f: &Findings) -> Figure {
     let mut series = Vec::new();
     for (r, &field) in ROWS.iter().enumerate().take(2) {
-        for (m, dash) in [(Variant::Flip, Dash::Solid), (Variant::Ppm, Dash::Dashed)] {
-            let pts: Vec<(f64, f64)> =
-                f.resolution.iter().filter(|e| e.field == field && e.method == m).map(|e| (e.ny as f64, e.error_rel.abs())).collect();
-            let name = format!("{} (kA)^2/kg = {field}", m.name().to_uppercase());
-            series.push((format!("{}_row{}", m.name(), r + 1), Series::new(name, pts).dash(dash).color(r)));
+        for (m, marker) in [(Variant::Flip, Marker::Circle), (Variant::Ppm, Marker::OpenSquare)] {
+            let entries: Vec<_> = f.resolution.iter().filter(|e| e.field == field && e.method == m).collect();
+            let error = |rate: f64, e: &&super::analysis::Resolution| (e.ny as f64, (rate - e.theory_kprime).abs() / e.theory_kprime);
+            let runs = entries.iter().filter(|e| e.fit.enstrophy.measured()).map(|e| error(e.fit.enstrophy.value, e)).collect();
+            let discrete = entries.iter().map(|e| error(e.fit.discrete.unwrap_or(f64::NAN), e)).collect();
+            let name = m.name().to_uppercase();
+            let dash = if m == Variant::Flip { Dash::Solid } else { Dash::Dashed };
+            series.push((
+                format!("{}_row{}", m.name(), r + 1),
+                Series::points(format!("{name} run, (kA)^2/kg = {field}"), runs).marker(marker).color(r),
+            ));
+            series.push((
+                format!("{}_discrete_row{}", m.name(), r + 1),
+                Series::new(format!("{name} discrete theory, (kA)^2/kg = {field}"), discrete).dash(dash).marker(Marker::None).color(r),
+            ));
         }
     }
     let ny_max = (f.resolutions[f.resolutions.len() - 1] / 2) as f64;
@@ -30,9 +40,9 @@ fn convergence(f: &Findings) -> Figure {
     Figure::line(
         "table1_convergence",
         LinePlot::new(
-            "Table I rows 1-2: growth-rate error against resolution",
-            Axis::log("cells across one wavelength (ny)"),
-            Axis::log("|gamma - gamma_theory(k')| / gamma_theory (relative)"),
+            "Table I rows 1-2: runs and discrete theory against the continuum",
+            Axis::log("cells across one wavelength (ny; nx = 2 ny)"),
+            Axis::log("|gamma - gamma_continuum(k')| / gamma_continuum(k') (relative)"),
         ),
         series.iter().map(|(c, s)| (c.as_str(), s.clone())).collect(),
     )
@@ -41,8 +51,8 @@ fn convergence(f: &Findings) -> Figure {
 fn enstrophy(f: &Findings) -> Figure {
     let mut series = Vec::new();
     for (r, (field, flip, ppm)) in f.curves.enstrophy.iter().enumerate() {
-        series.push((format!("flip_{field}"), Series::new(format!("FLIP {field}"), flip.clone()).color(r)));
-        series.push((format!("ppm_{field}"), Series::new(format!("PPM {field}"), ppm.clone()).dash(Dash::Dashed).color(r)));
+        series.push((format!("flip_{field}"), Series::new(format!("FLIP, (kA)^2/kg = {field}"), flip.clone()).color(r)));
+        series.push((format!("ppm_{field}"), Series::new(format!("PPM, (kA)^2/kg = {field}"), ppm.clone()).dash(Dash::Dashed).color(r)));
     }
     Figure::line(
         "table1_enstrophy",
@@ -60,8 +70,9 @@ fn resistivity(f: &Findings) -> Figure {
     let etas = s.flip.iter().chain(&s.flip_exact).map(|p| p.0).filter(|&e| e > 0.0);
     let e_lo = etas.clone().fold(f64::INFINITY, f64::min) * 0.7;
     let e_hi = s.flip.iter().map(|p| p.0).fold(0.0f64, f64::max) * 1.4;
-    let g0 = f.g(Variant::Flip, 2);
-    let pos = |s: &[(f64, f64)]| s.iter().copied().filter(|p| p.0 > 0.0).collect::<Vec<_>>();
+    let g0 = s.flip.first().map_or(f64::NAN, |p| p.1.value);
+    // eta > 0 on the log axis; a rate below twice its error is a bound, not a point.
+    let pos = |s: &[(f64, Rate)]| s.iter().filter(|p| p.0 > 0.0 && p.1.measured()).map(|p| (p.0, p.1.value)).collect::<Vec<_>>();
     let hydro = super::analysis::theory(0.0, None);
     Figure::line(
         "numerical_resistivity",

@@ -21,33 +21,28 @@ pub const FIG_FIELD: f64 = 0.262;
 pub const FIG_AMPLITUDE: f64 = 0.05;
 /// The time step of every rt run here (dt_max of rt.toml; the material Courant limit is larger).
 pub const FIG_DT: f64 = 0.05;
-/// Table I runs: amplitude and fit window [t0, t1]. The fast rows (1-2) start at 1e-4 and are
-/// fitted on [4, 8]; the slow rows (3-4, and the resistivity scan) start at 1e-6 and are fitted
-/// on [12, 24]. Every window also ends where sqrt(enstrophy) first exceeds [`LINEAR_LIMIT`]
-/// (the end of the linear phase at 30 x 15; it only shortens the fastest resistive runs).
-pub const FAST: Window = Window { amplitude: 1e-4, t0: 4.0, t1: 8.0 };
-pub const SLOW: Window = Window { amplitude: 1e-6, t0: 12.0, t1: 24.0 };
+/// How the growth runs start and end, and the fixed window the study used to fit them.
+/// Table I's rows 1-2 start from an interface velocity 1e-6 sqrt(g/k) and run to t = 16,
+/// rows 3-4 from 1e-8 to t = 40: long enough that the window the analysis fits (from where a
+/// perfect run of the discretisation has settled on its fastest mode to the end of the linear
+/// phase, see `analysis`) is not cut short by the start-up transient. The fixed windows
+/// [4, 8] and [12, 24] of the former study are kept as named readings beside it. The
+/// resistivity scan keeps its start 1e-6, end 24 and fixed window [12, 24] (no discrete
+/// theory covers a physical resistivity), its eta = 0 point included.
+pub const FAST: Growth = Growth { amplitude: 1e-6, t_end: 16.0, fixed: [4.0, 8.0] };
+pub const SLOW: Growth = Growth { amplitude: 1e-8, t_end: 40.0, fixed: [12.0, 24.0] };
+pub const SCAN: Growth = Growth { amplitude: 1e-6, t_end: 24.0, fixed: [12.0, 24.0] };
+/// The end of the linear phase: where sqrt(enstrophy) first exceeds this (at 30 x 15).
 pub const LINEAR_LIMIT: f64 = 0.05;
 /// The base mesh of Table I.
 pub const NX: usize = 30;
 
-/// A start amplitude and the fit window that goes with it.
+/// A start amplitude, the end time, and the fixed fit window [t0, t1] of a class of growth runs.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
-pub struct Window {
+pub struct Growth {
     pub amplitude: f64,
-    pub t0: f64,
-    pub t1: f64,
-}
-
-impl Window {
-    /// The window of a row class: fast for rows 1-2.
-    pub fn of(fast: bool) -> Window {
-        if fast {
-            FAST
-        } else {
-            SLOW
-        }
-    }
+    pub t_end: f64,
+    pub fixed: [f64; 2],
 }
 
 /// The whole step (of dt = 0.05) nearest t.
@@ -173,22 +168,26 @@ impl Case {
         s
     }
 
-    /// Whether the run is one of the fast rows (1-2), fitted on [`FAST`].
-    pub fn fast(&self) -> bool {
-        matches!(self.purpose, Purpose::Table { row } if row < 2)
+    /// The class of a growth run: [`FAST`] for rows 1-2, [`SLOW`] for rows 3-4, [`SCAN`] for
+    /// the resistivity scan.
+    pub fn growth(&self) -> Growth {
+        match self.purpose {
+            Purpose::Table { row } if row < 2 => FAST,
+            Purpose::Table { .. } => SLOW,
+            _ => SCAN,
+        }
     }
 }
 
-/// A Table I or resistivity run: the window of its row class sets amplitude and end time.
-fn growth(purpose: Purpose, variant: Variant, field: f64, fast: bool, nx: usize) -> Case {
-    let w = Window::of(fast);
+/// A Table I or resistivity run: its class sets amplitude and end time.
+fn growth(purpose: Purpose, variant: Variant, field: f64, class: Growth, nx: usize) -> Case {
     Case {
         purpose,
         variant,
         lagrangean: variant == Variant::Lag,
         field,
-        amplitude: w.amplitude,
-        t_end: w.t1 + if fast { 1.0 } else { 0.0 },
+        amplitude: class.amplitude,
+        t_end: class.t_end,
         nx,
         ny: nx / 2,
         snapshots: Vec::new(),
@@ -229,23 +228,23 @@ pub fn plan(options: &Options) -> Vec<Case> {
     let mut cases = Vec::new();
     for (r, &f) in ROWS.iter().enumerate() {
         for &v in variants {
-            cases.push(growth(Purpose::Table { row: r }, v, f, r < 2, NX));
+            cases.push(growth(Purpose::Table { row: r }, v, f, if r < 2 { FAST } else { SLOW }, NX));
         }
     }
     for n in resolutions(options).into_iter().filter(|&n| n != NX) {
         for (r, &f) in ROWS.iter().enumerate().take(2) {
             for v in [Variant::Flip, Variant::Ppm] {
-                cases.push(growth(Purpose::Table { row: r }, v, f, true, n));
+                cases.push(growth(Purpose::Table { row: r }, v, f, FAST, n));
             }
         }
     }
     for &eta in etas(options, Variant::Flip) {
         for v in [Variant::Flip, Variant::Ppm] {
-            cases.push(growth(Purpose::Eta { eta }, v, ROWS[2], false, NX));
+            cases.push(growth(Purpose::Eta { eta }, v, ROWS[2], SCAN, NX));
         }
     }
     for &eta in etas(options, Variant::Exact) {
-        cases.push(growth(Purpose::Eta { eta }, Variant::Exact, ROWS[2], false, NX));
+        cases.push(growth(Purpose::Eta { eta }, Variant::Exact, ROWS[2], SCAN, NX));
     }
     cases.push(figure(Purpose::Figure, Variant::Flip, false));
     cases.push(figure(Purpose::Figure, Variant::Ppm, false));
@@ -258,13 +257,13 @@ pub fn plan(options: &Options) -> Vec<Case> {
     cases
 }
 
-/// The resistivities of the scan: FLIP and PPM share one list; the exact inverse its own
-/// (full plan only).
+/// The resistivities of the scan, eta = 0 first: FLIP and PPM share one list; the exact
+/// inverse its own (full plan only).
 pub fn etas(options: &Options, variant: Variant) -> &'static [f64] {
     match (variant, options.quick) {
         (Variant::Exact, true) => &[],
-        (Variant::Exact, false) => &[0.003, 0.01, 0.03],
-        (_, true) => &[0.03, 0.1, 0.2, 0.4],
-        (_, false) => &[0.01, 0.03, 0.1, 0.2, 0.4],
+        (Variant::Exact, false) => &[0.0, 0.003, 0.01, 0.03],
+        (_, true) => &[0.0, 0.03, 0.1, 0.2, 0.4],
+        (_, false) => &[0.0, 0.01, 0.03, 0.1, 0.2, 0.4],
     }
 }

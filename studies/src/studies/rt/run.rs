@@ -2,8 +2,10 @@
 //! columns of its fits and energies, and for the figure runs the kept frames (vertex nodes,
 //! vector potential, density, heavy-fluid particles and how many particles each cell holds).
 
-use super::plan::{Case, Purpose};
-use crate::study::{run_case, Snapshot, StudyCase, StudyError};
+use super::plan::{Case, Purpose, Variant, NX};
+use crate::study::{run_case, Run, Snapshot, StudyCase, StudyError};
+use crate::theory::upwind::UpwindReplay;
+use crate::theory::{self, Equilibrium, RtConfig, RtModel, State};
 use serde::{Deserialize, Serialize};
 
 /// How many particles the cells of a frame hold: smallest and largest count, by the
@@ -55,6 +57,22 @@ impl Frame {
     }
 }
 
+/// The discrete theory of a Table I run (`crate::theory`): the linearised step of this
+/// code's operators on the run's own mesh, time step and start.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Discrete {
+    /// The fastest mode's growth rate gamma / sqrt(kg): what a perfect run of this
+    /// discretisation shows once the start-up transient has decayed.
+    pub rate: f64,
+    /// The enstrophy of the perfect run from the run's own (velocity) start, at the run's
+    /// sample times: the linear replay of the step (FLIP), with the upwind part of the
+    /// interface fluxes and the harmonics it seeds (PPM, [`UpwindReplay`]).
+    pub replay: Vec<f64>,
+    /// The same from the interface displacement of the continuum mode, at rest (Table I rows
+    /// 1-2 at 30 x 15 only; empty otherwise).
+    pub replay_displacement: Vec<f64>,
+}
+
 /// What an rt case gave: history columns (those its purpose needs; the others empty).
 #[derive(Clone, Debug, Default, Serialize, Deserialize)]
 pub struct CaseResult {
@@ -65,6 +83,8 @@ pub struct CaseResult {
     pub e_mag: Vec<f64>,
     pub dt: Vec<f64>,
     pub frames: Vec<Frame>,
+    /// Table I runs of FLIP, PPM and FLIP with the exact inverse.
+    pub discrete: Option<Discrete>,
     /// The detector's message, for the Lagrangean run continued until its mesh fails.
     pub stopped: Option<String>,
 }
@@ -92,7 +112,14 @@ pub fn run(case: &Case, progress: bool) -> Result<CaseResult, StudyError> {
     let t = column("t")?;
     let mut r = CaseResult { stopped: run.stopped.clone(), ..CaseResult::default() };
     match case.purpose {
-        Purpose::Table { .. } | Purpose::Eta { .. } => {
+        Purpose::Table { row } => {
+            r.enstrophy = column("enstrophy")?;
+            r.e_kin = column("e_kin")?;
+            if case.variant != Variant::Lag {
+                r.discrete = Some(discrete(case, &run, row, t.len())?);
+            }
+        }
+        Purpose::Eta { .. } => {
             r.enstrophy = column("enstrophy")?;
             r.e_kin = column("e_kin")?;
         }
@@ -111,6 +138,34 @@ pub fn run(case: &Case, progress: bool) -> Result<CaseResult, StudyError> {
     }
     r.t = if case.purpose == Purpose::LagFailure { t.last().copied().into_iter().collect() } else { t };
     Ok(r)
+}
+
+/// Modes across y in PPM's perfect run (the harmonics its upwind interface fluxes seed).
+const HARMONICS: usize = 7;
+
+/// The discrete theory of a Table I run from its resolved scene: PPM's equilibrium is the
+/// exact cell averages where its start has no particles (no `method.ppc`), else the particles'
+/// interpolation; the replays have as many samples as the run's history.
+fn discrete(case: &Case, run: &Run, row: usize, samples: usize) -> Result<Discrete, StudyError> {
+    let scene = toml::Table::try_from(run.settings.to_file())
+        .map_err(|e| StudyError::Numerical { case: case.id(), trouble: format!("resolved scene: {e}") })?;
+    let particles = scene.get("method").and_then(|m| m.get("ppc")).is_some();
+    let start = if particles { Equilibrium::Interpolated } else { Equilibrium::Exact };
+    let cfg = RtConfig::from_scene(&scene, start).map_err(|e| StudyError::Numerical { case: case.id(), trouble: e })?;
+    let variant = if case.variant == Variant::Ppm { theory::Variant::Ppm } else { theory::Variant::Flip };
+    let model = RtModel::new(&cfg, variant);
+    let steps = samples.saturating_sub(1);
+    let upwind = (variant == theory::Variant::Ppm).then(|| UpwindReplay::new(&cfg, HARMONICS));
+    let replay_of = |start: &State| -> Vec<f64> {
+        match &upwind {
+            Some(u) => u.replay(start, steps).into_iter().map(|p| p.1).collect(),
+            None => model.replay(start, steps).into_iter().map(|p| p.1).collect(),
+        }
+    };
+    let replay = replay_of(&model.velocity_start(&cfg, case.amplitude));
+    let replay_displacement =
+        if row < 2 && case.nx == NX { replay_of(&model.displacement_start(&cfg, case.amplitude)) } else { Vec::new() };
+    Ok(Discrete { rate: model.fastest().rate / (cfg.k() * cfg.gravity).sqrt(), replay, replay_displacement })
 }
 
 /// The frame of a snapshot.
