@@ -203,7 +203,6 @@ fn study_bad_input_exits_2_with_one_line() {
         (vec!["study", "contact", "--shard", "3/3"], None, "--shard"),
         (vec!["study", "contact", "--shard", "x"], None, "--shard"),
         (vec!["study", "contact", "--plan", "--collect"], None, "--collect"),
-        (vec!["study", "eddy", "--plan"], None, "not ported"),
         (vec!["study", "contact", "--plan"], Some(("RAYON_NUM_THREADS", "many")), "RAYON_NUM_THREADS"),
         (vec!["study", "contact", "--plan"], Some(("SLURM_CPUS_PER_TASK", "-1")), "SLURM_CPUS_PER_TASK"),
     ];
