@@ -117,6 +117,16 @@ pub trait Backend: Send {
 
     /// The back end's own arrays, for snapshots.
     fn arrays(&self) -> BackendArrays;
+
+    /// A checkpoint between two steps: the back end's state that the next step reads and the
+    /// grid of the current time does not hold, with its counters, as bytes
+    /// ([`crate::checkpoint::encode`]).
+    fn save(&self) -> Vec<u8>;
+
+    /// Take back what [`Backend::save`] wrote, into a back end built and started from the same
+    /// resolved scene on `ctx.mesh` (the mesh of the checkpoint's time); bytes that do not fit
+    /// are bad input.
+    fn restore(&mut self, ctx: &Ctx, bytes: &[u8]) -> Result<(), InputError>;
 }
 
 /// A back end by name: the factory a back-end crate provides and a driver registers

@@ -9,7 +9,7 @@ use crate::state::{GridState, Vec3Field};
 use rayon::prelude::*;
 
 /// Conserved totals of a solution.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Totals {
     pub mass: f64,
     pub momentum: [f64; 3],

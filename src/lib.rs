@@ -8,6 +8,7 @@
 //! [`backend::Backend`]) does steps 1, 3 and 4 its own way, the core the rest.
 
 pub mod backend;
+pub mod checkpoint;
 pub mod diagnostics;
 pub mod error;
 pub mod initial;

@@ -66,6 +66,17 @@ pub enum Limiter {
 }
 
 impl Limiter {
+    pub const ALL: [Limiter; 8] = [
+        Limiter::Fixed,
+        Limiter::Cap,
+        Limiter::Material,
+        Limiter::Acoustic,
+        Limiter::Alfven,
+        Limiter::Resistive,
+        Limiter::Viscous,
+        Limiter::Output,
+    ];
+
     pub fn name(self) -> &'static str {
         match self {
             Limiter::Fixed => "fixed",
@@ -93,6 +104,42 @@ pub struct RunStats {
     pub acoustic_courant_max: f64,
     pub divb_max: f64,
     pub limiters: std::collections::BTreeMap<&'static str, usize>,
+}
+
+/// How [`Simulation::run_until`] returned without trouble.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Ended {
+    /// The run reached t_end.
+    Finished,
+    /// The caller asked for a pause after a step (to write a checkpoint, or to stop).
+    Paused,
+}
+
+/// The core's state between steps in a checkpoint ([`Simulation::checkpoint`]): what the next
+/// step and the outputs read besides the back end. The geometry, the projection operator and
+/// the Lagrangean phase's arrays are rebuilt from the mesh; they carry nothing between steps.
+#[derive(serde::Serialize, serde::Deserialize)]
+struct Saved {
+    step: usize,
+    t: f64,
+    rows: Vec<Vec<f64>>,
+    steps: usize,
+    wall_s: f64,
+    dt_range: [f64; 2],
+    courant_max: [f64; 2],
+    divb_max: f64,
+    limiters: Vec<(String, usize)>,
+    totals0: Totals,
+    totals: Totals,
+    flux_scale: f64,
+    az: Vec<f64>,
+    next_every: f64,
+    snapshot_index: usize,
+    poisson_solves: usize,
+    /// The mesh's vertices where it moves with the fluid (Lagrangean motion).
+    moved_mesh: Option<[Vec<f64>; 2]>,
+    grid: GridState,
+    initial: GridState,
 }
 
 /// What the observer of a run is told.
@@ -161,6 +208,8 @@ pub struct State<'a> {
     pub az: &'a [f64],
     /// Solves of the projection so far.
     pub poisson_solves: usize,
+    /// Snapshots taken so far (during [`Event::Snapshot`]: the index of this one).
+    pub snapshot: usize,
 }
 
 impl State<'_> {
@@ -279,6 +328,7 @@ impl Simulation {
             flux_scale: self.flux_scale,
             az: &self.az,
             poisson_solves: self.projection.as_ref().map_or(0, |p| p.solves),
+            snapshot: self.snapshot_index,
         }
     }
 
@@ -297,22 +347,35 @@ impl Simulation {
 
     /// Run to t_end, telling `observer` about snapshots and progress.
     pub fn run(&mut self, observer: &mut dyn FnMut(Event, &State)) -> Result<(), Trouble> {
+        self.run_until(observer, &mut |_| false).map(|_| ())
+    }
+
+    /// Run towards t_end, telling `observer` about snapshots and progress, and returning
+    /// [`Ended::Paused`] after a step (its history row recorded) where `pause` says so; a
+    /// later call continues with the same bits as a run that never paused.
+    pub fn run_until(&mut self, observer: &mut dyn FnMut(Event, &State), pause: &mut dyn FnMut(&State) -> bool) -> Result<Ended, Trouble> {
         let start = Instant::now();
-        let result = self.run_loop(observer);
+        let t_end = self.settings.t_end;
+        if self.history.rows.is_empty() {
+            self.record(0.0);
+        }
+        let result = self.steps(observer, pause, t_end, 1e-12 * t_end);
+        // A paused run keeps A_z as of its last snapshot (the history reads it); the end of a
+        // run has the final one.
+        if result != Ok(Ended::Paused) {
+            self.update_vector_potential();
+        }
         self.stats.wall_s += start.elapsed().as_secs_f64();
         result
     }
 
-    fn run_loop(&mut self, observer: &mut dyn FnMut(Event, &State)) -> Result<(), Trouble> {
-        let t_end = self.settings.t_end;
-        let eps = 1e-12 * t_end;
-        self.record(0.0);
-        let result = self.steps(observer, t_end, eps);
-        self.update_vector_potential();
-        result
-    }
-
-    fn steps(&mut self, observer: &mut dyn FnMut(Event, &State), t_end: f64, eps: f64) -> Result<(), Trouble> {
+    fn steps(
+        &mut self,
+        observer: &mut dyn FnMut(Event, &State),
+        pause: &mut dyn FnMut(&State) -> bool,
+        t_end: f64,
+        eps: f64,
+    ) -> Result<Ended, Trouble> {
         loop {
             while self.snapshot_index < self.settings.output.snapshots.len()
                 && self.settings.output.snapshots[self.snapshot_index] <= self.t + eps
@@ -329,8 +392,110 @@ impl Simulation {
             if self.t >= t_end - eps || self.history_due() {
                 self.record(dt);
             }
+            if pause(&self.state()) {
+                return Ok(Ended::Paused);
+            }
         }
-        Ok(())
+        Ok(Ended::Finished)
+    }
+
+    /// The state between two steps for a checkpoint: the core's and the back end's, as bytes
+    /// (see [`crate::checkpoint`]).
+    pub fn checkpoint(&self) -> (Vec<u8>, Vec<u8>) {
+        let st = &self.stats;
+        let saved = Saved {
+            step: self.step,
+            t: self.t,
+            rows: self.history.rows.clone(),
+            steps: st.steps,
+            wall_s: st.wall_s,
+            dt_range: [st.dt_min, st.dt_max],
+            courant_max: [st.alfven_courant_max, st.acoustic_courant_max],
+            divb_max: st.divb_max,
+            limiters: st.limiters.iter().map(|(k, v)| (k.to_string(), *v)).collect(),
+            totals0: self.totals0,
+            totals: self.totals,
+            flux_scale: self.flux_scale,
+            az: self.az.clone(),
+            next_every: self.next_every,
+            snapshot_index: self.snapshot_index,
+            poisson_solves: self.projection.as_ref().map_or(0, |p| p.solves),
+            moved_mesh: (self.settings.motion == Motion::Lagrangean && self.step > 0).then(|| [self.mesh.x.clone(), self.mesh.y.clone()]),
+            grid: self.grid.clone(),
+            initial: self.initial.clone(),
+        };
+        (crate::checkpoint::encode(&saved), self.backend.save())
+    }
+
+    /// A run continued from [`Simulation::checkpoint`]'s bytes, for the same resolved scene:
+    /// the start is built as for a new run, then its state replaced by the checkpoint's.
+    /// Bytes that do not fit the scene are bad input.
+    pub fn resume(resolved: Resolved, backend: Box<dyn Backend>, core: &[u8], saved_backend: &[u8]) -> Result<Simulation, Error> {
+        let saved: Saved = crate::checkpoint::decode(core, "core state")?;
+        let mut sim = Simulation::new(resolved, backend)?;
+        sim.restore(saved, saved_backend)?;
+        Ok(sim)
+    }
+
+    fn restore(&mut self, s: Saved, saved_backend: &[u8]) -> Result<(), InputError> {
+        let (nc, nv) = (self.mesh.ncells(), self.mesh.nvertices());
+        let ncols = self.history.columns.len();
+        let misfit = |what: &str| InputError::new(format!("core state: {what} does not fit the scene"));
+        if !s.grid.fits(nc, nv) || !s.initial.fits(nc, nv) {
+            return Err(misfit("the grid"));
+        }
+        if s.rows.iter().any(|r| r.len() != ncols) || s.rows.is_empty() {
+            return Err(misfit("the history"));
+        }
+        if !(s.az.is_empty() || s.az.len() == nv) || s.snapshot_index > self.settings.output.snapshots.len() {
+            return Err(misfit("the snapshot state"));
+        }
+        let mut limiters = std::collections::BTreeMap::new();
+        for (name, n) in s.limiters {
+            let l = Limiter::ALL.iter().find(|l| l.name() == name).ok_or_else(|| misfit("a time-step limiter"))?;
+            limiters.insert(l.name(), n);
+        }
+        if let Some([x, y]) = s.moved_mesh {
+            if x.len() != nv || y.len() != nv {
+                return Err(misfit("the moved mesh"));
+            }
+            // As convection leaves a kept Lagrangean mesh (Fig. 8).
+            self.mesh.x = x;
+            self.mesh.y = y;
+            self.mesh.cartesian = None;
+            self.geom.update(&self.mesh);
+            if let Some(p) = self.projection.as_mut() {
+                p.update_geometry(&self.geom).map_err(|_| misfit("the moved mesh"))?;
+            }
+        }
+        if let Some(p) = self.projection.as_mut() {
+            p.solves = s.poisson_solves;
+        }
+        self.step = s.step;
+        self.t = s.t;
+        self.history.rows = s.rows;
+        let [dt_min, dt_max] = s.dt_range;
+        let [alfven_courant_max, acoustic_courant_max] = s.courant_max;
+        self.stats = RunStats {
+            steps: s.steps,
+            wall_s: s.wall_s,
+            dt_min,
+            dt_max,
+            alfven_courant_max,
+            acoustic_courant_max,
+            divb_max: s.divb_max,
+            limiters,
+        };
+        self.totals0 = s.totals0;
+        self.totals = s.totals;
+        self.flux_scale = s.flux_scale;
+        self.az = s.az;
+        self.next_every = s.next_every;
+        self.snapshot_index = s.snapshot_index;
+        self.grid = s.grid;
+        self.initial = s.initial;
+        let ctx = Ctx { physics: &self.settings.physics, mesh: &self.mesh, geom: &self.geom };
+        self.backend.restore(&ctx, saved_backend)
     }
 
     fn history_due(&self) -> bool {

@@ -22,7 +22,7 @@ impl FieldKind {
 }
 
 /// Three components stored as separate arrays.
-#[derive(Clone, Debug, Default, PartialEq)]
+#[derive(Clone, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Vec3Field {
     pub x: Vec<f64>,
     pub y: Vec<f64>,
@@ -62,7 +62,7 @@ impl Vec3Field {
 }
 
 /// The grid solution at one time level on one mesh.
-#[derive(Clone, Debug, Default, PartialEq)]
+#[derive(Clone, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct GridState {
     /// Vertex mass.
     pub vmass: Vec<f64>,
@@ -88,6 +88,18 @@ impl GridState {
             b: Vec3Field::zeros(ncells),
             m: Vec3Field::zeros(ncells),
         }
+    }
+
+    /// Whether every array has the length of a grid of `ncells` cells and `nvertices`
+    /// vertices (a state read back from a checkpoint).
+    pub fn fits(&self, ncells: usize, nvertices: usize) -> bool {
+        let field = |f: &Vec3Field, n: usize| f.x.len() == n && f.y.len() == n && f.z.len() == n;
+        self.vmass.len() == nvertices
+            && field(&self.u, nvertices)
+            && self.cmass.len() == ncells
+            && self.eint.len() == ncells
+            && field(&self.b, ncells)
+            && field(&self.m, ncells)
     }
 
     pub fn copy_from(&mut self, o: &GridState) {

@@ -1,11 +1,11 @@
 //! What a run writes (SPEC 6): the resolved scene.toml, history.csv, summary.json, .npy
-//! snapshots and figures, all inside a temporary directory that is renamed into place when the
-//! run ends, so that no half-written run directory is ever left behind.
+//! snapshots and figures, each file written atomically into the run directory ([`RunDir`]).
 
 use crate::backend::BackendArrays;
 use crate::diagnostics::vorticity;
+use crate::error::InputError;
 use crate::mesh::{centroid, Side};
-use crate::output::atomic::readable;
+use crate::output::atomic::write_atomic;
 use crate::output::figures::{self, Axis, ColorScale, Colormap, LinePlot, MapFigure, MapPanel, Series};
 use crate::scene::file::{Motion, RunTable};
 use crate::scene::Settings;
@@ -14,38 +14,104 @@ use serde_json::{json, Map, Value};
 use std::io;
 use std::path::{Path, PathBuf};
 
-/// A run directory under construction: everything goes into a hidden temporary sibling
-/// (`tempfile`) and appears under the final name only on [`RunDir::finish`]; dropped
-/// unfinished, it is removed.
+/// The files that mark a directory as a run's (a fresh run may replace such a directory).
+const RUN_FILES: [&str; 4] = ["scene.toml", "history.csv", "summary.json", crate::checkpoint::FILE_NAME];
+
+/// A run directory, written in place while the run goes (snapshots as they are taken; the
+/// checkpoint and history.csv at each checkpoint; everything at the end), each file
+/// atomically ([`write_atomic`]: temporary sibling, flushed, renamed), so that a run that is
+/// stopped, killed or fails to write leaves every file it had written whole.
 pub struct RunDir {
-    target: PathBuf,
-    tmp: tempfile::TempDir,
+    path: PathBuf,
+    /// Created by [`RunDir::prepare`] (removed again by [`RunDir::abandon`]).
+    created: bool,
 }
 
 impl RunDir {
-    pub fn create(target: &Path) -> io::Result<RunDir> {
-        let name = target.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_else(|| "run".into());
-        let parent = target.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
-        std::fs::create_dir_all(parent)?;
-        let tmp = readable(tempfile::Builder::new().prefix(&format!(".{name}.tmp-")), 0o777).tempdir_in(parent)?;
-        Ok(RunDir { target: target.to_path_buf(), tmp })
-    }
-
-    /// Where files are written while the run lasts.
-    pub fn path(&self) -> &Path {
-        self.tmp.path()
-    }
-
-    /// Move the finished directory into place (replacing an older run of the same name).
-    pub fn finish(self) -> io::Result<PathBuf> {
-        if self.target.exists() {
-            std::fs::remove_dir_all(&self.target)?;
+    /// Where a new run goes, checked before anything is computed: created if absent; refused
+    /// (bad input, nothing changed) where it cannot be created or written, or where it holds
+    /// files and is not a run directory. An earlier run there is replaced by [`RunDir::begin`].
+    pub fn prepare(target: &Path) -> Result<RunDir, InputError> {
+        let shown = target.display();
+        let created = !target.exists();
+        if created {
+            std::fs::create_dir_all(target).map_err(|e| InputError::new(format!("output directory {shown}: cannot be created: {e}")))?;
+        } else if !target.is_dir() {
+            return Err(InputError::new(format!("output directory {shown}: exists and is not a directory")));
         }
-        std::fs::rename(self.tmp.path(), &self.target)?;
-        // Renamed: there is nothing left for the temporary directory to remove.
-        let _ = self.tmp.keep();
-        Ok(self.target)
+        let dir = RunDir { path: target.to_path_buf(), created };
+        dir.check_writable()?;
+        let mut entries = std::fs::read_dir(target).map_err(|e| InputError::new(format!("output directory {shown}: {e}")))?;
+        if entries.next().is_some() && !RUN_FILES.iter().any(|f| target.join(f).is_file()) {
+            return Err(InputError::new(format!("output directory {shown}: holds files and is not a run directory (no scene.toml)")));
+        }
+        Ok(dir)
     }
+
+    /// A run directory to continue, checked as writable (bad input if it is not one).
+    pub fn existing(target: &Path) -> Result<RunDir, InputError> {
+        if !target.is_dir() {
+            return Err(InputError::new(format!("run directory {}: no such directory", target.display())));
+        }
+        let dir = RunDir { path: target.to_path_buf(), created: false };
+        dir.check_writable()?;
+        Ok(dir)
+    }
+
+    /// The run continues here: remove the temporaries of atomic writes that a killed run left.
+    pub fn resume(&self) -> io::Result<()> {
+        sweep_temporaries(&self.path)
+    }
+
+    /// A file created and removed again: a read-only or unwritable directory is found here,
+    /// before the run computes anything.
+    fn check_writable(&self) -> Result<(), InputError> {
+        tempfile::Builder::new()
+            .prefix(".flipmhd-write-check-")
+            .tempfile_in(&self.path)
+            .map(drop)
+            .map_err(|e| InputError::new(format!("output directory {}: not writable: {e}", self.path.display())))
+    }
+
+    /// The run starts writing: an earlier run's files are removed.
+    pub fn begin(&self) -> io::Result<()> {
+        for entry in std::fs::read_dir(&self.path)? {
+            let path = entry?.path();
+            if path.is_dir() {
+                std::fs::remove_dir_all(&path)?;
+            } else {
+                std::fs::remove_file(&path)?;
+            }
+        }
+        Ok(())
+    }
+
+    /// Nothing is written after all (numerical trouble in the initial state): remove the
+    /// directory if [`RunDir::prepare`] created it.
+    pub fn abandon(self) {
+        if self.created {
+            let _ = std::fs::remove_dir_all(&self.path);
+        }
+    }
+
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+}
+
+/// Remove the temporaries of atomic writes that a killed run left (hidden files, in the run
+/// directory and its snapshot directories).
+fn sweep_temporaries(dir: &Path) -> io::Result<()> {
+    for entry in std::fs::read_dir(dir)? {
+        let entry = entry?;
+        let path = entry.path();
+        if entry.file_type()?.is_dir() {
+            sweep_temporaries(&path)?;
+        } else if entry.file_name().to_string_lossy().starts_with('.') {
+            std::fs::remove_file(&path)?;
+        }
+    }
+    Ok(())
 }
 
 /// history.csv text.
@@ -114,7 +180,7 @@ pub fn write_snapshot(dir: &Path, sim: &State) -> io::Result<()> {
         cells.extend([("mx", g.m.x.clone()), ("my", g.m.y.clone()), ("mz", g.m.z.clone())]);
     }
     for (name, data) in &cells {
-        std::fs::write(dir.join(format!("{name}.npy")), npy_bytes(&[ny, nx], data)?)?;
+        write_atomic(&dir.join(format!("{name}.npy")), &npy_bytes(&[ny, nx], data)?)?;
     }
     let mut vertices: Vec<(&str, Vec<f64>)> = vec![
         ("x", mesh.x.clone()),
@@ -128,11 +194,11 @@ pub fn write_snapshot(dir: &Path, sim: &State) -> io::Result<()> {
         vertices.push(("az", sim.az.to_vec()));
     }
     for (name, data) in &vertices {
-        std::fs::write(dir.join(format!("{name}.npy")), npy_bytes(&[nvy, nvx], data)?)?;
+        write_atomic(&dir.join(format!("{name}.npy")), &npy_bytes(&[nvy, nvx], data)?)?;
     }
     if let BackendArrays::Particles(p) = sim.backend.arrays() {
         for (name, data) in p.columns() {
-            std::fs::write(dir.join(format!("{name}.npy")), npy_bytes(&[data.len() as u64], &data)?)?;
+            write_atomic(&dir.join(format!("{name}.npy")), &npy_bytes(&[data.len() as u64], &data)?)?;
         }
     }
     Ok(())
@@ -157,7 +223,10 @@ fn drift(history: &History, name: &str, relative: bool) -> f64 {
 /// How a run ended.
 pub enum Status<'a> {
     Completed,
+    /// Numerical trouble stopped it (the message names step, place and quantity).
     Stopped(&'a str),
+    /// A signal stopped it after a step, with a checkpoint to resume from.
+    Interrupted(&'a str),
 }
 
 /// summary.json of a run.
@@ -181,6 +250,10 @@ pub fn summary(sim: &State, status: &Status) -> Value {
         }
         Status::Stopped(msg) => {
             m.insert("status".into(), json!("stopped"));
+            m.insert("message".into(), json!(msg));
+        }
+        Status::Interrupted(msg) => {
+            m.insert("status".into(), json!("interrupted"));
             m.insert("message".into(), json!(msg));
         }
     }

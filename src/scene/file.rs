@@ -139,6 +139,18 @@ pub struct OutputTable {
     pub snapshots: Option<Vec<f64>>,
     /// Whether `run` draws its figures.
     pub figures: Option<bool>,
+    /// Interval of `run`'s checkpoints: simulation time (`0.5`) or steps (`{ steps = 100 }`).
+    pub checkpoint_every: Option<CheckpointEvery>,
+}
+
+/// How often a run writes its checkpoint.
+#[derive(Clone, Copy, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(untagged)]
+pub enum CheckpointEvery {
+    /// After the step that crosses each multiple of this simulation time.
+    Time(f64),
+    /// After every this many steps.
+    Steps { steps: usize },
 }
 
 /// Line (1-based) of a byte offset.

@@ -166,6 +166,7 @@ pub struct OutputSettings {
     pub every: Option<f64>,
     pub snapshots: Vec<f64>,
     pub figures: bool,
+    pub checkpoint_every: Option<file::CheckpointEvery>,
 }
 
 /// Everything a run needs, every default filled in.
@@ -241,6 +242,7 @@ impl Settings {
                 every: self.output.every,
                 snapshots: Some(self.output.snapshots.clone()),
                 figures: Some(self.output.figures),
+                checkpoint_every: self.output.checkpoint_every,
             },
             run: None,
         }
@@ -363,7 +365,17 @@ pub fn resolve(file: &SceneFile) -> Result<Resolved, InputError> {
             s
         }),
         figures: ot.figures.unwrap_or(true),
+        checkpoint_every: ot.checkpoint_every,
     };
+    match output.checkpoint_every {
+        Some(file::CheckpointEvery::Time(e)) => {
+            check(e > 0.0 && e.is_finite(), || format!("output.checkpoint_every = {e} must be positive"))?
+        }
+        Some(file::CheckpointEvery::Steps { steps }) => {
+            check(steps > 0, || "output.checkpoint_every = { steps = 0 } must be at least one step".to_string())?
+        }
+        None => {}
+    }
     if let Some(e) = output.every {
         check(e > 0.0, || format!("output.every = {e} must be positive"))?;
     }

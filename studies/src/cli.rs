@@ -1,13 +1,15 @@
 //! Command line (SPEC 6). Bad input ends with a one-line message and exit status 2; a run
 //! stopped by numerical trouble writes its outputs and exits with status 1.
 
-use crate::run::{run_scene, RunError, RunOptions};
+use crate::run::{resume_run, run_scene, signal_name, Outcome, RunError, RunOptions};
 use crate::study::{Context, Mode, Options, Shard, StudyError};
 use clap::{Parser, Subcommand};
 use flipmhd::error::InputError;
 use flipmhd::scene;
 use std::ffi::OsString;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, AtomicUsize};
+use std::sync::Arc;
 
 #[derive(Parser, Debug)]
 #[command(name = "flipmhd", version, about = "FLIP-MHD and PPM remap side by side (Brackbill 1991)")]
@@ -18,9 +20,13 @@ struct Cli {
 
 #[derive(Subcommand, Debug)]
 enum Command {
-    /// Run one scene file.
+    /// Run one scene file, or continue a stopped run from its checkpoint (--resume).
     Run {
-        scene: PathBuf,
+        /// The scene file (with --resume: optional, and it must be the checkpoint's scene).
+        scene: Option<PathBuf>,
+        /// Continue the run directory DIR from its checkpoint, appending to its history.
+        #[arg(long, value_name = "DIR", conflicts_with_all = ["out", "method"])]
+        resume: Option<PathBuf>,
         /// Back end (overrides method.kind).
         #[arg(long)]
         method: Option<String>,
@@ -87,7 +93,12 @@ pub fn main(args: Vec<OsString>) -> i32 {
         }
     };
     match cli.command {
-        Command::Run { scene, method, out, set } => run_command(scene, method, out, set),
+        Command::Run { scene, resume: Some(dir), set, .. } => resume_command(&dir, scene.as_deref(), &set),
+        Command::Run { scene: Some(scene), method, out, set, resume: None } => run_command(scene, method, out, set),
+        Command::Run { scene: None, resume: None, .. } => {
+            eprintln!("error: flipmhd run: give a scene file, or --resume DIR");
+            BAD_INPUT
+        }
         Command::Study(args) => study_command(&args),
         Command::Reproduce { quick } => match crate::reproduce::reproduce(quick, true) {
             Ok(path) => {
@@ -121,13 +132,36 @@ fn run_command(scene_path: PathBuf, method: Option<String>, out: Option<PathBuf>
     };
     let stem = scene_path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "scene".into());
     let out = out.unwrap_or_else(|| PathBuf::from("runs").join(format!("{stem}-{}", backend.name())));
-    match run_scene(resolved, backend, &out, RunOptions { progress: true }) {
-        Ok(outcome) => match outcome.stopped {
-            Some(msg) => {
+    let signal = stop_signal();
+    let options = RunOptions { progress: true, signal: signal.as_deref() };
+    run_status(run_scene(resolved, backend, &out, options))
+}
+
+fn resume_command(dir: &Path, scene: Option<&Path>, set: &[String]) -> i32 {
+    let signal = stop_signal();
+    let options = RunOptions { progress: true, signal: signal.as_deref() };
+    run_status(resume_run(dir, scene, set, options))
+}
+
+/// Exit status of a run: 0 at t_end; 1 for numerical trouble or a failed write; 2 for bad
+/// input; 128 + the signal (130 SIGINT, 143 SIGTERM) when a signal stopped it.
+fn run_status(result: Result<Outcome, RunError>) -> i32 {
+    match result {
+        Ok(outcome) => match (outcome.stopped, outcome.interrupted) {
+            (Some(msg), _) => {
                 eprintln!("stopped: {msg} (outputs in {})", outcome.dir.display());
                 1
             }
-            None => {
+            (None, Some(signal)) => {
+                eprintln!(
+                    "interrupted by {}: checkpoint and outputs so far in {} (continue with flipmhd run --resume {})",
+                    signal_name(signal),
+                    outcome.dir.display(),
+                    outcome.dir.display()
+                );
+                128 + signal
+            }
+            (None, None) => {
                 println!("{}", outcome.dir.display());
                 0
             }
@@ -138,6 +172,23 @@ fn run_command(scene_path: PathBuf, method: Option<String>, out: Option<PathBuf>
             1
         }
     }
+}
+
+/// SIGINT and SIGTERM set the returned number (the run stops after its step, writing a
+/// checkpoint); the same signal a second time ends the process at once (status 128 + signal).
+fn stop_signal() -> Option<Arc<AtomicUsize>> {
+    use signal_hook::consts::{SIGINT, SIGTERM};
+    let number = Arc::new(AtomicUsize::new(0));
+    let twice = Arc::new(AtomicBool::new(false));
+    for signal in [SIGINT, SIGTERM] {
+        let installed = signal_hook::flag::register_conditional_shutdown(signal, 128 + signal, Arc::clone(&twice))
+            .and_then(|_| signal_hook::flag::register(signal, Arc::clone(&twice)))
+            .and_then(|_| signal_hook::flag::register_usize(signal, Arc::clone(&number), signal as usize));
+        if installed.is_err() {
+            return None;
+        }
+    }
+    Some(number)
 }
 
 fn study_command(args: &StudyArgs) -> i32 {

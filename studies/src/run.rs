@@ -1,13 +1,19 @@
-//! Running one scene into a run directory (SPEC 6).
+//! Running one scene into a run directory (SPEC 6), with checkpoints (issue 13): a run writes
+//! its checkpoint every `[output] checkpoint_every` and when SIGINT or SIGTERM asks it to
+//! stop (after the step in progress), and `flipmhd run --resume DIR` continues it with the
+//! same bits as a run that never stopped.
 
 use flipmhd::backend::Backend;
+use flipmhd::checkpoint::{self, Checkpoint, Provenance};
 use flipmhd::error::{InputError, Trouble};
+use flipmhd::output::atomic::write_atomic;
 use flipmhd::output::run::{history_csv, run_figures, scene_toml, summary, write_snapshot, RunDir, Status};
-use flipmhd::scene::file::RunTable;
-use flipmhd::scene::Resolved;
-use flipmhd::simulation::{Event, Simulation};
+use flipmhd::scene::file::{self, CheckpointEvery, RunTable, SceneFile};
+use flipmhd::scene::{resolve, Resolved, Settings};
+use flipmhd::simulation::{Ended, Event, Simulation, State};
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicUsize, Ordering};
 
 /// Why a run did not produce its directory.
 #[derive(Debug, thiserror::Error)]
@@ -19,7 +25,7 @@ pub enum RunError {
     /// (exit status 1). Trouble during the run stops it with its outputs written instead.
     #[error(transparent)]
     Trouble(#[from] Trouble),
-    /// The output could not be written (exit status 1).
+    /// The output could not be written (exit status 1); the files written before are whole.
     #[error("writing the run: {0}")]
     Io(#[from] std::io::Error),
 }
@@ -33,10 +39,13 @@ impl From<flipmhd::error::Error> for RunError {
     }
 }
 
-/// A finished run: where it is, and the numerical trouble that stopped it, if any.
+/// A run that ended: where it is, and what stopped it before t_end, if anything.
 pub struct Outcome {
     pub dir: PathBuf,
+    /// The numerical trouble that stopped it (exit status 1).
     pub stopped: Option<String>,
+    /// The signal that stopped it after a step, with a checkpoint written (exit 128 + signal).
+    pub interrupted: Option<i32>,
     pub summary: serde_json::Value,
 }
 
@@ -53,17 +62,116 @@ pub fn commit() -> String {
 
 /// Options of a run.
 #[derive(Clone, Copy, Debug, Default)]
-pub struct RunOptions {
+pub struct RunOptions<'a> {
     /// Show a progress bar on a terminal.
     pub progress: bool,
+    /// Set to a signal's number by its handler: the run stops after the step in progress,
+    /// with a checkpoint ([`crate::cli`] installs the handlers).
+    pub signal: Option<&'a AtomicUsize>,
+}
+
+/// The resolved scene as a checkpoint records it: scene.toml without the `[run]` table.
+fn scene_text(settings: &Settings) -> String {
+    toml::to_string_pretty(&settings.to_file()).expect("scene serialises")
+}
+
+/// A scene file with what may change between a checkpoint and its resumption taken out
+/// (the checkpoint interval, the provenance).
+fn physics_of(mut f: SceneFile) -> SceneFile {
+    f.output.checkpoint_every = None;
+    f.run = None;
+    f
 }
 
 /// Set up, run and write one scene with its back end (built by [`crate::methods::backend`]).
-/// Bad input returns before anything is written.
+/// Bad input, including an output directory that cannot be written, returns before anything
+/// is computed or written.
 pub fn run_scene(resolved: Resolved, backend: Box<dyn Backend>, out: &Path, options: RunOptions) -> Result<Outcome, RunError> {
-    let mut sim = Simulation::new(resolved, backend)?;
-    let dir = RunDir::create(out)?;
-    let t_end = sim.state().settings.t_end;
+    let dir = RunDir::prepare(out)?;
+    let sim = match Simulation::new(resolved, backend) {
+        Ok(sim) => sim,
+        Err(e) => {
+            dir.abandon();
+            return Err(e.into());
+        }
+    };
+    dir.begin()?;
+    drive(sim, &dir, options)
+}
+
+/// Continue the run in `dir` from its checkpoint. The scene is the checkpoint's, with
+/// `overrides`, or the file `scene` with them; either must be the checkpoint's own scene
+/// (only `output.checkpoint_every` may change). A missing, corrupted or foreign checkpoint is
+/// bad input.
+pub fn resume_run(dir: &Path, scene: Option<&Path>, overrides: &[String], options: RunOptions) -> Result<Outcome, RunError> {
+    let run_dir = RunDir::existing(dir)?;
+    let path = dir.join(checkpoint::FILE_NAME);
+    if !path.is_file() {
+        return Err(InputError::new(format!("run directory {}: no {} to resume from", dir.display(), checkpoint::FILE_NAME)).into());
+    }
+    let ck = Checkpoint::read(&path)?;
+    let stored = file::parse(&path.display().to_string(), &ck.provenance.scene, &[])
+        .map_err(|e| InputError::new(format!("checkpoint {}: corrupted scene: {e}", path.display())))?;
+    let requested = match scene {
+        Some(p) => {
+            let text = std::fs::read_to_string(p).map_err(|e| InputError::new(format!("{}: {e}", p.display())))?;
+            file::parse(&p.display().to_string(), &text, overrides)?
+        }
+        None => file::parse(&path.display().to_string(), &ck.provenance.scene, overrides)?,
+    };
+    let mut resolved = resolve(&requested)?;
+    let backend = crate::methods::backend(&mut resolved.settings)?;
+    let (now, stored) = (physics_of(resolved.settings.to_file()), physics_of(stored));
+    if now != stored {
+        let text = |f: &SceneFile| toml::to_string_pretty(f).unwrap_or_default();
+        let (a, b) = (text(&now), text(&stored));
+        let line = a.lines().zip(b.lines()).find(|(x, y)| x != y).map(|(x, _)| x.to_string()).unwrap_or_default();
+        return Err(InputError::new(format!("checkpoint {} is of another scene (first difference: `{line}`)", path.display())).into());
+    }
+    let here = commit();
+    if ck.provenance.commit != here {
+        eprintln!("warning: checkpoint written by commit {}, resuming with commit {here}", ck.provenance.commit);
+    }
+    let sim = Simulation::resume(resolved, backend, &ck.core, &ck.backend)
+        .map_err(|e| RunError::from(e).with_context(&format!("checkpoint {}", path.display())))?;
+    run_dir.resume()?;
+    drive(sim, &run_dir, options)
+}
+
+impl RunError {
+    fn with_context(self, what: &str) -> RunError {
+        match self {
+            RunError::Input(e) => RunError::Input(InputError::new(format!("{what}: {e}"))),
+            other => other,
+        }
+    }
+}
+
+/// When the next checkpoint is due: after the step that crosses a multiple of the interval.
+struct Schedule {
+    every: Option<CheckpointEvery>,
+    t_end: f64,
+    last_t: f64,
+}
+
+impl Schedule {
+    fn due(&self, s: &State) -> bool {
+        if s.t >= self.t_end * (1.0 - 1e-12) {
+            return false;
+        }
+        match self.every {
+            Some(CheckpointEvery::Steps { steps }) => s.step.is_multiple_of(steps),
+            Some(CheckpointEvery::Time(e)) => (s.t / e).floor() > (self.last_t / e).floor(),
+            None => false,
+        }
+    }
+}
+
+/// The run's loop: steps until t_end, numerical trouble or a signal, with checkpoints; then
+/// every output.
+fn drive(mut sim: Simulation, dir: &RunDir, options: RunOptions) -> Result<Outcome, RunError> {
+    let (t_end, every) = (sim.state().settings.t_end, sim.state().settings.output.checkpoint_every);
+    let mut schedule = Schedule { every, t_end, last_t: sim.state().t };
     let bar = (options.progress && std::io::stderr().is_terminal()).then(|| {
         let b = indicatif::ProgressBar::new(1000);
         b.set_style(indicatif::ProgressStyle::with_template("{msg} [{bar:40}] {percent}% {elapsed_precise} eta {eta}").expect("template"));
@@ -71,49 +179,106 @@ pub fn run_scene(resolved: Resolved, backend: Box<dyn Backend>, out: &Path, opti
         b.set_message(format!("{} {}", state.settings.generator, state.backend.name()));
         b
     });
-    let mut io_error: Option<std::io::Error> = None;
-    let mut snapshot = 0usize;
+    let signalled = || options.signal.map(|s| s.load(Ordering::SeqCst)).filter(|&s| s != 0);
     let snap_root = dir.path().join("snapshots");
-    let result = sim.run(&mut |event, s| match event {
-        Event::Snapshot(t) => {
-            let sub = snap_root.join(format!("{snapshot:02}_t{t:.4}"));
-            snapshot += 1;
-            if let Err(e) = write_snapshot(&sub, s) {
-                io_error.get_or_insert(e);
+    let mut io_error: Option<std::io::Error> = None;
+    let (result, interrupted) = loop {
+        let mut observe = |event, s: &State| match event {
+            Event::Snapshot(t) => {
+                let sub = snap_root.join(format!("{:02}_t{t:.4}", s.snapshot));
+                if let Err(e) = write_snapshot(&sub, s) {
+                    io_error.get_or_insert(e);
+                }
             }
-        }
-        Event::Progress(t) => {
-            if let Some(b) = &bar {
-                b.set_position((1000.0 * t / t_end) as u64);
+            Event::Progress(t) => {
+                if let Some(b) = &bar {
+                    b.set_position((1000.0 * t / t_end) as u64);
+                }
             }
+        };
+        let ended = sim.run_until(&mut observe, &mut |s| signalled().is_some() || schedule.due(s));
+        if let Some(e) = io_error.take() {
+            return Err(e.into());
         }
-    });
+        match ended {
+            Ok(Ended::Paused) => {
+                write_checkpoint(&sim, dir.path())?;
+                schedule.last_t = sim.state().t;
+                if let Some(signal) = signalled() {
+                    break (Ok(()), Some(signal as i32));
+                }
+            }
+            Ok(Ended::Finished) => break (Ok(()), None),
+            Err(trouble) => break (Err(trouble), None),
+        }
+    };
     if let Some(b) = bar {
         b.finish_and_clear();
     }
-    if let Some(e) = io_error {
-        return Err(e.into());
-    }
-    let stopped = result.err().map(|e| e.to_string());
-    let status = match &stopped {
-        Some(msg) => Status::Stopped(msg),
-        None => Status::Completed,
+    finish(&sim, dir.path(), result.err(), interrupted)
+}
+
+/// The checkpoint, and history.csv up to it (both atomically: a kill at any moment leaves
+/// the previous or the new pair).
+fn write_checkpoint(sim: &Simulation, dir: &Path) -> Result<(), RunError> {
+    let state = sim.state();
+    let (core, backend) = sim.checkpoint();
+    let provenance = Provenance {
+        version: env!("CARGO_PKG_VERSION").into(),
+        commit: commit(),
+        scene: scene_text(state.settings),
+        step: state.step as u64,
+        t: state.t,
     };
+    Checkpoint { provenance, core, backend }.write(&dir.join(checkpoint::FILE_NAME))?;
+    write_atomic(&dir.join("history.csv"), &history_csv(state.history)?)?;
+    Ok(())
+}
+
+/// Every output of the run as it stands; the checkpoint is kept where the run can go on
+/// from it (interrupted, or stopped by trouble: the last good state) and removed at the end.
+fn finish(sim: &Simulation, path: &Path, trouble: Option<Trouble>, interrupted: Option<i32>) -> Result<Outcome, RunError> {
     let sim = sim.state();
+    let stopped = trouble.map(|e| e.to_string());
+    let note = interrupted.map(|s| {
+        format!(
+            "interrupted by {} after step {} (t = {:.6}): resume with flipmhd run --resume {}",
+            signal_name(s),
+            sim.step,
+            sim.t,
+            path.display()
+        )
+    });
+    let status = match (&stopped, &note) {
+        (Some(msg), _) => Status::Stopped(msg),
+        (None, Some(msg)) => Status::Interrupted(msg),
+        (None, None) => Status::Completed,
+    };
     let summary = summary(&sim, &status);
-    let path = dir.path();
-    std::fs::write(path.join("history.csv"), history_csv(sim.history)?)?;
-    std::fs::write(path.join("summary.json"), serde_json::to_string_pretty(&summary).expect("json"))?;
+    write_atomic(&path.join("history.csv"), &history_csv(sim.history)?)?;
+    write_atomic(&path.join("summary.json"), serde_json::to_string_pretty(&summary).expect("json").as_bytes())?;
     let run = RunTable {
         method: sim.backend.name().into(),
         threads: rayon::current_num_threads(),
         version: env!("CARGO_PKG_VERSION").into(),
         commit: commit(),
     };
-    std::fs::write(path.join("scene.toml"), scene_toml(sim.settings, run))?;
+    write_atomic(&path.join("scene.toml"), scene_toml(sim.settings, run).as_bytes())?;
     if sim.settings.output.figures {
         run_figures(path, &sim, &status)?;
     }
-    let dir = dir.finish()?;
-    Ok(Outcome { dir, stopped, summary })
+    let ck = path.join(checkpoint::FILE_NAME);
+    if stopped.is_none() && interrupted.is_none() && ck.exists() {
+        std::fs::remove_file(ck)?;
+    }
+    Ok(Outcome { dir: path.to_path_buf(), stopped, interrupted, summary })
+}
+
+/// SIGINT or SIGTERM by name.
+pub fn signal_name(signal: i32) -> &'static str {
+    match signal {
+        2 => "SIGINT",
+        15 => "SIGTERM",
+        _ => "a signal",
+    }
 }

@@ -19,8 +19,8 @@ impl Default for Seeding {
     }
 }
 
-/// Particle data, one entry per particle in every array.
-#[derive(Clone, Debug, Default)]
+/// Particle data, one entry per particle in every array (serde: for checkpoints).
+#[derive(Clone, Debug, Default, serde::Serialize, serde::Deserialize)]
 pub struct Particles {
     pub xi: Vec<f64>,
     pub eta: Vec<f64>,

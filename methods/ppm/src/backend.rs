@@ -14,6 +14,7 @@
 use crate::reconstruct::Reconstruction;
 use crate::remap::{CellField, Parity, Remap, RemapOptions};
 use flipmhd::backend::{Backend, BackendArrays, Ctx, Method, Moved};
+use flipmhd::checkpoint::{decode, encode};
 use flipmhd::diagnostics::{grid_totals, Totals};
 use flipmhd::error::{InputError, Trouble};
 use flipmhd::mesh::{Geometry, Mesh};
@@ -340,5 +341,25 @@ impl Backend for Ppm {
 
     fn arrays(&self) -> BackendArrays {
         BackendArrays::Grid
+    }
+
+    /// The grid state (its magnetization is its field), the energy counters and the axis the
+    /// next remap sweeps first (the sweeps alternate).
+    fn save(&self) -> Vec<u8> {
+        let losses = [self.kinetic_loss, self.remap_magnetic_loss, self.projection_magnetic_loss, self.remap_potential_loss];
+        encode(&(&self.state, losses, self.remap.as_ref().map_or(0, |r| r.first_axis())))
+    }
+
+    fn restore(&mut self, ctx: &Ctx, bytes: &[u8]) -> Result<(), InputError> {
+        let (state, losses, first_axis): (GridState, [f64; 4], usize) = decode(bytes, "PPM state")?;
+        if !state.fits(ctx.mesh.ncells(), ctx.mesh.nvertices()) || first_axis > 1 {
+            return Err(InputError::new("PPM state: the grid arrays do not fit the mesh"));
+        }
+        if let Some(r) = self.remap.as_mut() {
+            r.set_first_axis(first_axis);
+        }
+        self.state = state;
+        [self.kinetic_loss, self.remap_magnetic_loss, self.projection_magnetic_loss, self.remap_potential_loss] = losses;
+        Ok(())
     }
 }

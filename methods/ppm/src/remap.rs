@@ -154,6 +154,12 @@ impl Remap {
         self.first_axis
     }
 
+    /// Continue the alternation from a checkpoint: the next remap sweeps `axis` (0 or 1) first.
+    pub fn set_first_axis(&mut self, axis: usize) {
+        assert!(axis < 2, "axis {axis}");
+        self.first_axis = axis;
+    }
+
     /// Remap from mesh `from` (the moved mesh) to mesh `to` (the Eulerian mesh): cell masses
     /// `mass` and the other cell integrals `cells`, vertex masses and the three components of
     /// vertex momentum, all in place. The vertex masses are updated with the dual mass fluxes;
