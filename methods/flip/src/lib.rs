@@ -560,15 +560,15 @@ impl Backend for Flip {
     }
 
     /// The particles (sorted by cell), the vertex velocity they gave at t^n (step 3 takes the
-    /// change from it), N_c, whether the energies carry e_p, and the counters.
+    /// change from it), N_c and the counters.
     fn save(&self) -> Vec<u8> {
         let counters = [self.negative_now, self.negative_max, self.negative_events, self.cg_iterations, self.cg_solves];
-        encode(&(&self.particles, &self.raw_u, &self.weight_sum, self.carrying, counters, self.cg_worst_residual))
+        encode(&(&self.particles, &self.raw_u, &self.weight_sum, counters, self.cg_worst_residual))
     }
 
     fn restore(&mut self, ctx: &Ctx, bytes: &[u8]) -> Result<(), InputError> {
-        type Saved = (Particles, Vec3Field, Vec<f64>, bool, [usize; 5], f64);
-        let (particles, raw_u, weight_sum, carrying, counters, worst): Saved = decode(bytes, "FLIP state")?;
+        type Saved = (Particles, Vec3Field, Vec<f64>, [usize; 5], f64);
+        let (particles, raw_u, weight_sum, counters, worst): Saved = decode(bytes, "FLIP state")?;
         let (nc, nv, n) = (ctx.mesh.ncells(), ctx.mesh.nvertices(), particles.len());
         let p = &particles;
         let lengths = [p.xi.len(), p.eta.len(), p.x.len(), p.y.len(), p.ux.len(), p.uy.len(), p.uz.len(), p.eint.len()];
@@ -583,7 +583,6 @@ impl Backend for Flip {
         self.particles = particles;
         self.raw_u = raw_u;
         self.weight_sum = weight_sum;
-        self.carrying = carrying;
         [self.negative_now, self.negative_max, self.negative_events, self.cg_iterations, self.cg_solves] = counters;
         self.cg_worst_residual = worst;
         // The particles were saved sorted: the stable sort gives back the same order and index.
