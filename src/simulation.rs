@@ -100,6 +100,10 @@ pub struct RunStats {
     pub dt_max: f64,
     /// Largest Alfven Courant number A dt / h of the explicit tension over the run.
     pub alfven_courant_max: f64,
+    /// Smallest explicit tension limit method.alfven_courant h / A over the run (infinite
+    /// without an in-plane field); a fixed method.dt above it is the user's choice, flagged in
+    /// summary.json.
+    pub tension_dt_limit: f64,
     /// Largest acoustic Courant number c dt / h over the run.
     pub acoustic_courant_max: f64,
     pub divb_max: f64,
@@ -127,6 +131,7 @@ struct Saved {
     wall_s: f64,
     dt_range: [f64; 2],
     courant_max: [f64; 2],
+    tension_dt_limit: f64,
     divb_max: f64,
     limiters: Vec<(String, usize)>,
     totals0: Totals,
@@ -275,7 +280,7 @@ impl Simulation {
             step: 0,
             t: 0.0,
             history: History { columns, rows: Vec::new() },
-            stats: RunStats { dt_min: f64::INFINITY, ..RunStats::default() },
+            stats: RunStats { dt_min: f64::INFINITY, tension_dt_limit: f64::INFINITY, ..RunStats::default() },
             totals0: Totals::default(),
             totals: Totals::default(),
             flux_scale: 0.0,
@@ -411,6 +416,7 @@ impl Simulation {
             wall_s: st.wall_s,
             dt_range: [st.dt_min, st.dt_max],
             courant_max: [st.alfven_courant_max, st.acoustic_courant_max],
+            tension_dt_limit: st.tension_dt_limit,
             divb_max: st.divb_max,
             limiters: st.limiters.iter().map(|(k, v)| (k.to_string(), *v)).collect(),
             totals0: self.totals0,
@@ -483,6 +489,7 @@ impl Simulation {
             dt_max,
             alfven_courant_max,
             acoustic_courant_max,
+            tension_dt_limit: s.tension_dt_limit,
             divb_max: s.divb_max,
             limiters,
         };
@@ -629,6 +636,9 @@ impl Simulation {
             if physics.field.in_plane() {
                 alfven_rate = alfven_rate.max(((b[0] * b[0] + b[1] * b[1]) / rho).sqrt() / h);
             }
+        }
+        if alfven_rate > 0.0 {
+            self.stats.tension_dt_limit = self.stats.tension_dt_limit.min(m.alfven_courant / alfven_rate);
         }
         if let Some(fixed) = m.dt {
             dt = fixed;

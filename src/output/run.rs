@@ -128,7 +128,8 @@ pub fn history_csv(history: &History) -> io::Result<Vec<u8>> {
 pub fn scene_toml(settings: &Settings, run: RunTable) -> String {
     let mut file = settings.to_file();
     file.run = Some(run);
-    toml::to_string_pretty(&file).expect("scene serialises")
+    let notes: String = settings.fixed_defaults.iter().map(|n| format!("# {n}\n")).collect();
+    notes + &toml::to_string_pretty(&file).expect("scene serialises")
 }
 
 /// An array as .npy bytes with the given shape (C order).
@@ -275,6 +276,11 @@ pub fn summary(sim: &State, status: &Status) -> Value {
     m.insert("alfven_courant_max".into(), json!(sim.stats.alfven_courant_max));
     m.insert("acoustic_courant_max".into(), json!(sim.stats.acoustic_courant_max));
     m.insert("dt_limiters".into(), json!(sim.stats.limiters));
+    // A fixed step is the user's choice: above the explicit tension limit it is flagged.
+    if let (Some(dt), true) = (s.method.dt, sim.stats.tension_dt_limit.is_finite()) {
+        m.insert("tension_dt_limit".into(), json!(sim.stats.tension_dt_limit));
+        m.insert("dt_over_tension_limit".into(), json!(dt > sim.stats.tension_dt_limit));
+    }
     m.insert("poisson_solves".into(), json!(sim.poisson_solves));
     for (k, v) in sim.backend.counters() {
         m.insert(k.into(), json!(v));

@@ -187,6 +187,12 @@ pub struct Settings {
     pub method: MethodSettings,
     pub physics: Physics,
     pub output: OutputSettings,
+    /// What resolving changed in the scene as given, one line each, for the user (e.g.
+    /// snapshot times past t_end dropped).
+    pub warnings: Vec<String>,
+    /// Generator defaults tied to the generator's own mesh that were kept although the mesh
+    /// differs (written as comments into the resolved scene.toml).
+    pub fixed_defaults: Vec<String>,
 }
 
 impl Settings {
@@ -358,7 +364,7 @@ pub fn resolve(file: &SceneFile) -> Result<Resolved, InputError> {
     let output = OutputSettings {
         every: ot.every.or(d.every),
         // The generator's snapshot times are cut to a shorter run, which ends with one; the
-        // user's are checked.
+        // user's past t_end are dropped below, with a warning.
         snapshots: ot.snapshots.clone().unwrap_or_else(|| {
             let mut s: Vec<f64> = d.snapshots.iter().copied().filter(|&s| s < t_end).collect();
             s.push(t_end);
@@ -380,7 +386,17 @@ pub fn resolve(file: &SceneFile) -> Result<Resolved, InputError> {
         check(e > 0.0, || format!("output.every = {e} must be positive"))?;
     }
     for &s in &output.snapshots {
-        check((0.0..=t_end).contains(&s), || format!("output.snapshots: {s} lies outside [0, t_end = {t_end}]"))?;
+        check(s >= 0.0 && s.is_finite(), || format!("output.snapshots: {s} must be a time from 0 on"))?;
+    }
+    let (snapshots, warnings) = past_end_dropped(output.snapshots, t_end);
+    let output = OutputSettings { snapshots, ..output };
+    let mut fixed_defaults = Vec::new();
+    if (nx, ny) != (d.nx, d.ny) {
+        let kept = |key: &str, v: Option<f64>| {
+            v.map(|v| format!("{key} = {v} is the {name} generator's default for its {} x {} mesh, kept fixed on this {nx} x {ny} mesh (set it to change it)", d.nx, d.ny))
+        };
+        fixed_defaults.extend(kept("method.dt_max", d.dt_max.filter(|_| mt.dt_max.is_none())));
+        fixed_defaults.extend(kept("physics.lambda", d.lambda.filter(|_| pt.lambda.is_none())));
     }
     let mut settings = Settings {
         generator: name.to_string(),
@@ -397,10 +413,28 @@ pub fn resolve(file: &SceneFile) -> Result<Resolved, InputError> {
         method,
         physics,
         output,
+        warnings,
+        fixed_defaults,
     };
     let scene = generator.build(&file.scene.params, &settings)?;
     settings.params = scene.params();
     Ok(Resolved { settings, scene })
+}
+
+/// Snapshot times past t_end (a scene's list with a shorter `--set scene.t_end`) are dropped,
+/// with one warning line, and the run then ends with a snapshot at t_end.
+fn past_end_dropped(snapshots: Vec<f64>, t_end: f64) -> (Vec<f64>, Vec<String>) {
+    let (mut kept, dropped): (Vec<f64>, Vec<f64>) = snapshots.into_iter().partition(|&s| s <= t_end);
+    if dropped.is_empty() {
+        return (kept, Vec::new());
+    }
+    let list: Vec<String> = dropped.iter().map(|s| s.to_string()).collect();
+    let mut warning = format!("output.snapshots: {} past scene.t_end = {t_end} dropped", list.join(", "));
+    if kept.last() != Some(&t_end) {
+        kept.push(t_end);
+        warning.push_str(&format!("; a snapshot at t_end = {t_end} taken instead"));
+    }
+    (kept, vec![warning])
 }
 
 /// Read, parse and resolve a scene file with overrides.

@@ -125,6 +125,9 @@ fn run_command(scene_path: PathBuf, method: Option<String>, out: Option<PathBuf>
         Ok(r) => r,
         Err(e) => return input_error(&e),
     };
+    for w in &resolved.settings.warnings {
+        eprintln!("warning: {w}");
+    }
     // Resolve the back end's keys now, so that bad ones are reported before anything runs.
     let backend = match crate::methods::backend(&mut resolved.settings) {
         Ok(b) => b,
@@ -162,6 +165,10 @@ fn run_status(result: Result<Outcome, RunError>) -> i32 {
                 128 + signal
             }
             (None, None) => {
+                if outcome.summary["dt_over_tension_limit"] == true {
+                    let limit = &outcome.summary["tension_dt_limit"];
+                    eprintln!("warning: method.dt is above the explicit tension limit {limit} (flagged in summary.json)");
+                }
                 println!("{}", outcome.dir.display());
                 0
             }
