@@ -63,8 +63,8 @@ pub fn encode<T: Serialize + ?Sized>(value: &T) -> Vec<u8> {
 pub fn decode<T: DeserializeOwned>(bytes: &[u8], what: &str) -> Result<T, InputError> {
     match postcard::take_from_bytes(bytes) {
         Ok((value, [])) => Ok(value),
-        Ok((_, rest)) => Err(InputError::new(format!("{what}: {} bytes left over", rest.len()))),
-        Err(e) => Err(InputError::new(format!("{what}: {e}"))),
+        Ok((_, rest)) => Err(InputError::new(format!("corrupted {what}: {} bytes left over", rest.len()))),
+        Err(e) => Err(InputError::new(format!("corrupted {what}: {e}"))),
     }
 }
 
@@ -114,7 +114,7 @@ impl Checkpoint {
         if r.at != bytes.len() {
             return Err(InputError::new(format!("corrupted: {} bytes after the last section", bytes.len() - r.at)));
         }
-        let provenance = decode(parts[0], "corrupted provenance")?;
+        let provenance = decode(parts[0], "provenance")?;
         Ok(Checkpoint { provenance, core: parts[1].to_vec(), backend: parts[2].to_vec() })
     }
 
