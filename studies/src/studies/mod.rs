@@ -1,6 +1,5 @@
 //! The study drivers; a new study is one folder here plus one line in `STUDIES`
-//! (`&Typed(name::Study)`; see `crate::study` and the worked example `contact`). The
-//! studies of the old shape are wrapped by `Legacy` until they are ported.
+//! (`&Typed(name::Study)`; see `crate::study` and the worked example `contact`).
 
 pub mod contact;
 pub mod diffusion;
@@ -39,9 +38,8 @@ mod tests {
     #[test]
     fn ported_plans_have_unique_file_safe_ids_and_quick_differs_from_full() {
         for study in super::all() {
-            let (Ok(quick), Ok(full)) = (study.plan(&Options { quick: true }), study.plan(&Options { quick: false })) else {
-                continue;
-            };
+            let quick = study.plan(&Options { quick: true }).expect("a quick plan");
+            let full = study.plan(&Options { quick: false }).expect("a full plan");
             for plan in [&quick, &full] {
                 let mut ids: Vec<&str> = plan.iter().map(|(id, _)| id.as_str()).collect();
                 assert!(ids

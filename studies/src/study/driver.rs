@@ -1,8 +1,6 @@
-//! The modes of `flipmhd study NAME` for a five-part study ([`Typed`]), the wrapper of the
-//! old-shape studies ([`Legacy`]), and rendering: findings to figures, REPORT.md and
-//! summary.json.
+//! The modes of `flipmhd study NAME` for a five-part study ([`Typed`]) and rendering: findings
+//! to figures, REPORT.md and summary.json.
 
-use super::legacy::{execute_legacy, LegacyStudy};
 use super::store::{self, Cost, Done};
 use super::{claims_table, Context, Entry, Options, Report, Study, StudyCase, StudyError, Table, Timing};
 use flipmhd::error::InputError;
@@ -205,44 +203,6 @@ fn render<S: Study>(study: &S, ctx: &Context, plan: &[S::Case]) -> Result<Report
     write_atomic(&ctx.out.join("REPORT.md"), text.as_bytes())?;
     write_atomic(&ctx.out.join("summary.json"), serde_json::to_string_pretty(&summary).expect("json").as_bytes())?;
     Ok(Report { markdown: section.markdown, summary, claims: section.claims })
-}
-
-/// An old-shape study in the registry: it runs whole, in one process.
-pub struct Legacy<S>(pub S);
-
-impl<S: LegacyStudy> Legacy<S> {
-    fn not_ported(&self) -> StudyError {
-        InputError::new(format!(
-            "study `{}` is not ported to the plan/run/analysis framework yet: --plan, --shard, --collect and --report-only need a ported study (e.g. contact)",
-            self.0.name()
-        ))
-        .into()
-    }
-}
-
-impl<S: LegacyStudy> Entry for Legacy<S> {
-    fn name(&self) -> &'static str {
-        self.0.name()
-    }
-
-    fn title(&self) -> &'static str {
-        self.0.title()
-    }
-
-    fn paper(&self) -> bool {
-        self.0.paper()
-    }
-
-    fn plan(&self, _options: &Options) -> Result<Vec<(String, Value)>, StudyError> {
-        Err(self.not_ported())
-    }
-
-    fn execute(&self, ctx: &Context, mode: Mode) -> Result<Option<Report>, StudyError> {
-        match mode {
-            Mode::All => execute_legacy(&self.0, ctx).map(Some),
-            Mode::Shard(_) | Mode::Collect => Err(self.not_ported()),
-        }
-    }
 }
 
 /// The git commit and the UTC date, for report headers.

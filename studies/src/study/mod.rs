@@ -34,7 +34,6 @@
 //!
 //! A new study: a folder with the five files, `impl Study for X` in its `mod.rs` calling them,
 //! and one line `&Typed(name::X)` in `studies::STUDIES`. `contact` is the worked example.
-#![warn(clippy::too_many_lines)]
 
 mod claims;
 mod driver;
@@ -42,19 +41,17 @@ mod error;
 mod figure;
 pub mod fit;
 pub mod format;
-mod legacy;
 pub mod sampled;
 mod simulate;
 mod store;
 mod table;
 
 pub use claims::{claims_table, Agreement, Claim};
-pub use driver::{provenance, Legacy, Mode, Shard, Typed};
+pub use driver::{provenance, Mode, Shard, Typed};
 pub use error::StudyError;
 pub use figure::Figure;
 pub use fit::log_slope;
 pub use format::{fixed, signed_pct};
-pub use legacy::{object, run_cases, series_csv, write_csv, LegacyStudy};
 pub use sampled::{log_crossing, trapezoid};
 pub use simulate::{run_case, scenes_dir, CaseSpec, Run, Snapshot};
 pub use store::{Cost, Done};

@@ -7,7 +7,6 @@
 //! Galilean invariance. Delta_B (Eq. 37, history column `delta_b`) measures the diffusion of
 //! the contact: it oscillates with the cell-crossing period as the zero of B_z moves between
 //! cell centre and cell edge, so means are taken over whole periods or whole transits.
-#![warn(clippy::too_many_lines)]
 
 mod analysis;
 mod figures;

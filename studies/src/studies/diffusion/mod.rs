@@ -20,7 +20,6 @@
 //!     Eq. 28 (the paper's 1/16) and C / c_B the grid Rm of Eq. 29 that it implies.
 //!
 //! Every run has a fixed time step (`method.dt`), so that C is exactly the value plotted.
-#![warn(clippy::too_many_lines)]
 
 mod analysis;
 mod figures;

@@ -14,7 +14,6 @@
 //! inside the case; the main case's maps in [`maps`]), [`analysis`], [`figures`], [`report`].
 //! The cases run one at a time on the whole thread pool ([`Timing::Alone`]), so that the main
 //! runs' wall times, made one after another inside their case, compare.
-#![warn(clippy::too_many_lines)]
 
 mod analysis;
 mod figures;

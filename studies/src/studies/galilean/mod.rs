@@ -14,7 +14,6 @@
 //! The field loop (`field_loop.toml`) is advected at 0 to a few times its default speed
 //! (sqrt 5 at 26.57 degrees), again at one fixed step: the fraction of magnetic energy kept
 //! and the L1 error of A_z against the translated initial loop at a fixed time.
-#![warn(clippy::too_many_lines)]
 
 mod analysis;
 mod figures;

@@ -11,7 +11,6 @@
 //! the Eulerian and the Lagrangean mesh at kAt = 2.8, for (kA)^2/kg = 0.262 (kA = 0.512).
 //! Energy error: (E_tot - E_tot(0)) / (E_mag - E_mag(0)). Numerical resistivity: the physical
 //! eta that doubles the growth rate of the 0.60 case, as magnetic Reynolds numbers.
-#![warn(clippy::too_many_lines)]
 
 mod analysis;
 mod figures;

@@ -6,7 +6,6 @@
 //! particle internal energies negative: counted), FLIP and PPM at material Courant numbers 1
 //! and 2, and the Sod and Brio-Wu shock tubes against their exact or reference solutions with
 //! the bulk artificial viscosity.
-#![warn(clippy::too_many_lines)]
 
 mod analysis;
 mod figures;

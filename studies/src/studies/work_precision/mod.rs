@@ -18,7 +18,6 @@
 //! study reads off, at a common error level, the wall time each method needs (interpolated in
 //! log-log between the rungs of its ladder) and names the fastest; it also fits the observed
 //! order of convergence (the slope of log error against log cells).
-#![warn(clippy::too_many_lines)]
 
 mod analysis;
 mod figures;
