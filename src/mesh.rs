@@ -346,8 +346,11 @@ impl Mesh {
     pub fn natural_cell(&self, xi: f64, eta: f64) -> (usize, usize, f64, f64) {
         let nx = self.topo.nx();
         let ny = self.topo.ny();
-        let i = (xi.floor().max(0.0) as usize).min(nx - 1);
-        let j = (eta.floor().max(0.0) as usize).min(ny - 1);
+        // `xi as usize` is `xi.floor().max(0.0) as usize` exactly (truncation is the floor at
+        // or above zero, and negative or NaN values saturate to 0), without the libm call that
+        // `floor` is on the x86-64 baseline.
+        let i = (xi as usize).min(nx - 1);
+        let j = (eta as usize).min(ny - 1);
         (i, j, xi - i as f64, eta - j as f64)
     }
 

@@ -24,8 +24,8 @@ use crate::particles::{CellIndex, Particles, Seeding, SortScratch};
 use crate::seed::seed_particles;
 use crate::shapes::MAX_ORDER;
 use crate::transfer::{
-    cell_internal_energy, cell_mass, cell_mass_magnetization, gather_cells, interpolate_cells, interpolate_vertices, vertex_moments,
-    LeastNorm, TransferScratch,
+    cell_internal_energy, cell_mass, cell_mass_magnetization, gather_cells, interpolate_vertices, vertex_moments, LeastNorm,
+    TransferScratch, Weights,
 };
 use flipmhd::backend::{Backend, BackendArrays, Ctx, Method, Moved, ParticleArrays};
 use flipmhd::checkpoint::{decode, encode};
@@ -145,6 +145,8 @@ pub struct Flip {
     index: CellIndex,
     sort: SortScratch,
     transfer: TransferScratch,
+    /// Every particle's cell weights, updated at each sort and reused by every transfer.
+    weights: Weights,
     least_norm: LeastNorm,
     options: Options,
     order: usize,
@@ -178,6 +180,7 @@ impl Flip {
             index: CellIndex::default(),
             sort: SortScratch::default(),
             transfer: TransferScratch::default(),
+            weights: Weights::default(),
             least_norm: LeastNorm::default(),
             order: options.order,
             options,
@@ -206,6 +209,7 @@ impl Flip {
     fn sort(&mut self, mesh: &Mesh) {
         self.particles.assign_cells(mesh);
         self.particles.sort_by_cell(mesh.ncells(), &mut self.index, &mut self.sort);
+        self.weights.update(mesh, self.order, &self.particles);
     }
 
     /// Particle -> grid (Eqs. 7a, 9, 30c): vertex mass and velocity, cell mass and
@@ -215,19 +219,19 @@ impl Flip {
         vertex_moments(ctx.mesh, p, &self.index, grid, &mut self.transfer);
         self.raw_u.copy_from(&grid.u);
         if ctx.physics.field.any() {
-            cell_mass_magnetization(ctx.mesh, ctx.geom, self.order, p, &self.index, grid, &mut self.transfer);
+            cell_mass_magnetization(ctx.mesh, ctx.geom, &self.weights, p, &self.index, grid, &mut self.transfer);
         } else {
-            cell_mass(ctx.mesh, self.order, p, &self.index, grid, &mut self.transfer);
+            cell_mass(ctx.mesh, &self.weights, p, &self.index, grid, &mut self.transfer);
         }
     }
 
     /// Add `sign` times the particle magnetic energy e_p = mu_p . B_p / (2 m_p) (Eq. 31a), with
     /// B_p interpolated from the grid's B, to the particle internal energies.
-    fn magnetic_energy(&mut self, mesh: &Mesh, grid: &GridState, sign: f64) {
-        let (b, order) = (&grid.b, self.order);
+    fn magnetic_energy(&mut self, grid: &GridState, sign: f64) {
+        let (b, w) = (&grid.b, &self.weights);
         let p = &mut self.particles;
-        (&mut p.eint, &p.xi, &p.eta, &p.mass, (&p.mux, &p.muy, &p.muz)).into_par_iter().for_each(|(e, &xi, &eta, &m, (mx, my, mz))| {
-            let bp = interpolate_cells(mesh, order, xi, eta, [&b.x, &b.y, &b.z]);
+        (&mut p.eint, &p.mass, (&p.mux, &p.muy, &p.muz)).into_par_iter().enumerate().for_each(|(k, (e, &m, (mx, my, mz)))| {
+            let bp = w.interpolate(k, [&b.x, &b.y, &b.z]);
             *e += sign * (0.5 * (mx * bp[0] + my * bp[1] + mz * bp[2]) / m);
         });
     }
@@ -245,7 +249,7 @@ impl Flip {
                 moments[d] = vec![0.0; p.len()];
                 continue;
             }
-            let report = self.least_norm.solve(ctx.mesh, self.order, p, &self.index, &|k| p.volume[k], r, INIT_TOL, &mut out);
+            let report = self.least_norm.solve(ctx.mesh, &self.weights, &self.index, &|k| p.volume[k], r, INIT_TOL, &mut out);
             if !report.converged && report.relative_residual > 10.0 * INIT_TOL {
                 return Err(InputError::new(format!(
                     "scene: the exact initial moments did not converge (relative residual {:.2e})",
@@ -261,7 +265,7 @@ impl Flip {
 
     /// Cell specific internal energy from the particles (Eq. 7a, mass-weighted).
     fn internal_energy(&mut self, ctx: &Ctx, grid: &mut GridState) {
-        cell_internal_energy(ctx.mesh, self.order, &self.particles, &self.index, grid, &mut self.transfer);
+        cell_internal_energy(ctx.mesh, &self.weights, &self.particles, &self.index, grid, &mut self.transfer);
     }
 
     /// Grid changes for the particles: du, di, d(MV)/N_c and B . d(MV)/N_c.
@@ -305,7 +309,7 @@ impl Flip {
             let (residual, iterations) = match self.options.inverse {
                 Inverse::Exact => {
                     let tol = self.options.cg_tol;
-                    let report = self.least_norm.solve(mesh, self.order, p, &self.index, &|_| 1.0, r, tol, &mut self.dmu[d]);
+                    let report = self.least_norm.solve(mesh, &self.weights, &self.index, &|_| 1.0, r, tol, &mut self.dmu[d]);
                     if !report.converged {
                         return Err(Trouble::new(
                             Place::Solver("exact inverse"),
@@ -318,7 +322,7 @@ impl Flip {
                 }
                 _ => {
                     let terms = self.options.series_terms;
-                    (self.least_norm.series(mesh, self.order, p, &self.index, &|_| 1.0, r, terms, &mut self.dmu[d]), terms)
+                    (self.least_norm.series(mesh, &self.weights, &self.index, &|_| 1.0, r, terms, &mut self.dmu[d]), terms)
                 }
             };
             self.cg_solves += 1;
@@ -369,7 +373,7 @@ impl Backend for Flip {
             (0..grid.cmass.len()).map(|c| p_gas[c] * geom.volume[c] / (gamma - 1.0) - grid.cmass[c] * grid.eint[c]).collect();
         let mut di = vec![0.0; self.particles.len()];
         let p = &self.particles;
-        let report = self.least_norm.solve(ctx.mesh, self.order, p, &self.index, &|k| p.mass[k], &change, 1e-14, &mut di);
+        let report = self.least_norm.solve(ctx.mesh, &self.weights, &self.index, &|k| p.mass[k], &change, 1e-14, &mut di);
         if !report.converged && report.relative_residual > 1e-10 {
             return Err(InputError::new(format!(
                 "scene: hydrostatic initialisation did not converge (relative residual {:.2e})",
@@ -386,7 +390,7 @@ impl Backend for Flip {
     /// internal energy, as after every grid -> particle step (Sec. IV.B).
     fn start(&mut self, ctx: &Ctx, grid: &GridState) {
         if ctx.physics.field.any() {
-            self.magnetic_energy(ctx.mesh, grid, 1.0);
+            self.magnetic_energy(grid, 1.0);
         }
     }
 
@@ -398,10 +402,10 @@ impl Backend for Flip {
     /// The particle magnetic energy carried through convection is taken out of the particle
     /// internal energies with the new B (Sec. IV.B), before they give the cell internal energy.
     fn projected(&mut self, ctx: &Ctx, grid: &mut GridState) -> Result<(), Trouble> {
-        let (mesh, order) = (ctx.mesh, self.order);
+        let mesh = ctx.mesh;
         let field = ctx.physics.field.any();
         if field {
-            self.magnetic_energy(mesh, grid, -1.0);
+            self.magnetic_energy(grid, -1.0);
         }
         self.internal_energy(ctx, grid);
         let negative = self.particles.eint.par_iter().filter(|e| **e < 0.0).count();
@@ -409,7 +413,7 @@ impl Backend for Flip {
         self.negative_max = self.negative_max.max(negative);
         self.negative_events += negative;
         if field {
-            gather_cells(mesh, order, &self.particles, &self.index, |_| [1.0], [&mut self.weight_sum], &mut self.transfer);
+            gather_cells(mesh, &self.weights, &self.index, |_| [1.0], [&mut self.weight_sum], &mut self.transfer);
         }
         Ok(())
     }
@@ -425,7 +429,7 @@ impl Backend for Flip {
         if solved {
             self.solved_increments(ctx.mesh)?;
         }
-        let (order, mesh, new_mesh) = (self.order, ctx.mesh, moved.mesh);
+        let (w, mesh, new_mesh) = (&self.weights, ctx.mesh, moved.mesh);
         let (du, de, dq, bq, bl) = (&self.delta_u, &self.delta_e, &self.delta_mv_lumped, &self.b_dot_q, &moved.state.b);
         let dmu = &self.dmu;
         let p = &mut self.particles;
@@ -436,10 +440,11 @@ impl Backend for Flip {
                 *ux += dv[0];
                 *uy += dv[1];
                 *uz += dv[2];
-                *e += interpolate_cells(mesh, order, xi, eta, [de])[0];
-                if field {
-                    let [qx, qy, qz, bqp, bx, by, bz] =
-                        interpolate_cells(mesh, order, xi, eta, [&dq.x, &dq.y, &dq.z, bq, &bl.x, &bl.y, &bl.z]);
+                if !field {
+                    *e += w.interpolate(k, [de])[0];
+                } else {
+                    let [dep, qx, qy, qz, bqp, bx, by, bz] = w.interpolate(k, [de, &dq.x, &dq.y, &dq.z, bq, &bl.x, &bl.y, &bl.z]);
+                    *e += dep;
                     // Eq. 24 (or the solved increments), and the internal-energy correction of
                     // Eq. 36, 1/2 (sum_c S_pc B_c . dMV_c / N_c - B_p . dmu_p), which makes the
                     // particles' magnetic energy after the transfer equal to the grid's.

@@ -1,7 +1,7 @@
 //! Seeding the particles with a scene's initial condition.
 
 use crate::particles::{CellIndex, Particles, Seeding, SortScratch};
-use crate::transfer::{gather_cells, LeastNorm, TransferScratch};
+use crate::transfer::{gather_cells, LeastNorm, TransferScratch, Weights};
 use flipmhd::error::InputError;
 use flipmhd::mesh::{Geometry, Mesh};
 use flipmhd::physics::Physics;
@@ -63,7 +63,8 @@ fn share_volumes(mesh: &Mesh, geom: &Geometry, order: usize, p: &mut Particles, 
     let nc = mesh.ncells();
     let mut sums = vec![0.0; nc];
     let mut scratch = TransferScratch::default();
-    gather_cells(mesh, order, p, index, |k| [p.volume[k]], [&mut sums], &mut scratch);
+    let w = Weights::new(mesh, order, p);
+    gather_cells(mesh, &w, index, |k| [p.volume[k]], [&mut sums], &mut scratch);
     let residual: Vec<f64> = (0..nc).map(|c| geom.volume[c] - sums[c]).collect();
     let worst = (0..nc).map(|c| residual[c].abs() / geom.volume[c]).fold(0.0, f64::max);
     if worst < 1e-14 {
@@ -73,7 +74,7 @@ fn share_volumes(mesh: &Mesh, geom: &Geometry, order: usize, p: &mut Particles, 
     // sum_p V_p S_pc d_p = r_c, V_p -> V_p (1 + d_p).
     let mut dv = vec![0.0; p.len()];
     let first = p.volume.clone();
-    let report = LeastNorm::default().solve(mesh, order, p, index, &|k| first[k], &residual, 1e-14, &mut dv);
+    let report = LeastNorm::default().solve(mesh, &w, index, &|k| first[k], &residual, 1e-14, &mut dv);
     if report.relative_residual > 1e-10 {
         return Err(InputError::new(format!("mesh: particle volumes do not match the cells (residual {:.1e})", report.relative_residual)));
     }

@@ -48,9 +48,9 @@ pub fn cell_stencil_1d(order: usize, axis: Axis, xi: f64) -> ([usize; MAX_ORDER 
     let n = axis.cells as isize;
     // First cell whose centre is within reach: centres at c + 1/2.
     let first = match order {
-        0 => xi.floor() as isize,
-        1 => (xi - 0.5).floor() as isize,
-        _ => xi.floor() as isize - 1,
+        0 => floor(xi),
+        1 => floor(xi - 0.5),
+        _ => floor(xi) - 1,
     };
     let mut idx = [0usize; MAX_ORDER + 1];
     let mut w = [0.0; MAX_ORDER + 1];
@@ -60,6 +60,18 @@ pub fn cell_stencil_1d(order: usize, axis: Axis, xi: f64) -> ([usize; MAX_ORDER 
         idx[k] = fold_cell(axis, c, n);
     }
     (idx, w)
+}
+
+/// `x.floor() as isize`, exactly (NaN and out-of-range values saturate alike), without the
+/// libm call that `f64::floor` is on the x86-64 baseline (no SSE4.1 `roundsd`).
+#[inline]
+pub fn floor(x: f64) -> isize {
+    let t = x as isize;
+    if (t as f64) > x {
+        t.saturating_sub(1)
+    } else {
+        t
+    }
 }
 
 /// Map a logical cell index (possibly a ghost) into the domain: wrap across periodic seams,
@@ -124,6 +136,16 @@ pub fn vertex_weights(s: f64, t: f64) -> [f64; 4] {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn floor_is_f64_floor() {
+        let mut xs = vec![0.0, -0.0, 0.5, -0.5, 1.0, -1.0, 1e-300, -1e-300, 2.5, -2.5, 1e18, -1e18, 1e30, -1e30];
+        xs.extend([f64::NAN, f64::INFINITY, f64::NEG_INFINITY, f64::MAX, f64::MIN, f64::EPSILON, 1.0 - f64::EPSILON / 2.0]);
+        xs.extend((0..2000).map(|k| (k as f64 - 1000.0) * 0.0137));
+        for x in xs {
+            assert_eq!(floor(x), x.floor() as isize, "x = {x:e}");
+        }
+    }
 
     #[test]
     fn stencil_folds_the_images_of_every_cell() {

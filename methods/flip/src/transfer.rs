@@ -59,49 +59,160 @@ impl TransferScratch {
     }
 }
 
-/// A pointer to the accumulator shared by the workers of one colour class.
-#[derive(Clone, Copy)]
-struct Accumulator(*mut f64);
-// SAFETY: within one colour class the workers add to disjoint grid points (see
-// `colour_classes`), so no two threads touch the same element.
-unsafe impl Send for Accumulator {}
-unsafe impl Sync for Accumulator {}
+/// The B-spline cell weights of one particle (Eqs. 7a, 8), as [`CellStencil`] gives them:
+/// `w[..3]` and `i[..3]` along x, `w[3..]` and `i[3..]` along y (the first `order + 1` used).
+#[derive(Clone, Copy, Debug, Default)]
+struct Packed {
+    w: [f64; 6],
+    i: [u32; 6],
+}
 
-impl Accumulator {
-    /// Add `v` to element `k`.
-    ///
-    /// # Safety
-    /// `k` is in bounds, and no other thread accesses element `k` meanwhile.
+/// Every particle's cell weights, computed once after the particles are located and sorted
+/// and reused by every transfer of the step (AMReX's habit): the stencil with its `floor`s
+/// and wall folding is evaluated once per particle per step instead of once per transfer.
+#[derive(Clone, Debug, Default)]
+pub struct Weights {
+    order: usize,
+    nx: usize,
+    ncells: usize,
+    stencils: Vec<Packed>,
+}
+
+impl Weights {
+    /// The weights of `p` (in its current order) for B-spline order `order`.
+    pub fn new(mesh: &Mesh, order: usize, p: &Particles) -> Weights {
+        let mut w = Weights::default();
+        w.update(mesh, order, p);
+        w
+    }
+
+    /// Recompute the weights after the particles moved or were re-sorted.
+    pub fn update(&mut self, mesh: &Mesh, order: usize, p: &Particles) {
+        let axes = mesh.topo.axes;
+        self.order = order;
+        self.nx = mesh.topo.nx();
+        self.ncells = mesh.ncells();
+        self.stencils.resize(p.len(), Packed::default());
+        self.stencils.par_iter_mut().zip(p.xi.par_iter().zip(p.eta.par_iter())).for_each(|(s, (&xi, &eta))| {
+            let st = CellStencil::new(order, axes, xi, eta);
+            for a in 0..st.len {
+                s.w[a] = st.wx[a];
+                s.w[3 + a] = st.wy[a];
+                s.i[a] = st.ix[a] as u32;
+                s.i[3 + a] = st.iy[a] as u32;
+            }
+        });
+    }
+
+    /// B-spline order of the weights.
+    pub fn order(&self) -> usize {
+        self.order
+    }
+
+    /// Number of particles.
+    pub fn len(&self) -> usize {
+        self.stencils.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.stencils.is_empty()
+    }
+
+    /// Value at particle `k` of N cell fields: `sum_c S_pc f_c`, summed in the order of
+    /// [`CellStencil::for_each`].
     #[inline]
-    unsafe fn add(&self, k: usize, v: f64) {
-        unsafe { *self.0.add(k) += v };
+    pub fn interpolate<const N: usize>(&self, k: usize, f: [&[f64]; N]) -> [f64; N] {
+        match self.order {
+            2 => self.interpolate_len::<3, N>(k, f),
+            1 => self.interpolate_len::<2, N>(k, f),
+            _ => self.interpolate_len::<1, N>(k, f),
+        }
+    }
+
+    #[inline(always)]
+    fn interpolate_len<const L: usize, const N: usize>(&self, k: usize, f: [&[f64]; N]) -> [f64; N] {
+        let s = &self.stencils[k];
+        // One check per field instead of one per stencil point (those cost 6% of a run).
+        assert!(f.iter().all(|fk| fk.len() >= self.ncells), "cell field shorter than the mesh");
+        let mut out = [0.0; N];
+        for b in 0..L {
+            let row = self.nx * s.i[3 + b] as usize;
+            for a in 0..L {
+                let (c, w) = (s.i[a] as usize + row, s.w[a] * s.w[3 + b]);
+                for (o, fk) in out.iter_mut().zip(f.iter()) {
+                    // SAFETY: c < ncells (folded into the domain by `CellStencil`) <= fk.len().
+                    *o += w * unsafe { fk.get_unchecked(c) };
+                }
+            }
+        }
+        out
+    }
+
+    /// Add particle `k`'s weighted `values` to the cells of its stencil.
+    #[inline(always)]
+    fn scatter_len<const L: usize, const N: usize>(&self, k: usize, values: [f64; N], acc: &Accumulator<'_, N>) {
+        let s = &self.stencils[k];
+        for b in 0..L {
+            let row = self.nx * s.i[3 + b] as usize;
+            for a in 0..L {
+                let w = s.w[a] * s.w[3 + b];
+                // SAFETY: the stencil's cells are folded into the domain (`CellStencil`), and
+                // the scatter runs one colour class at a time.
+                unsafe { acc.add(s.i[a] as usize + row, values.map(|v| w * v)) };
+            }
+        }
     }
 }
 
-/// Scatter particle contributions: for each source cell, `visit(cell, add)` calls
-/// `add(target, values)` for every grid point its particles touch; `spacing` separates the
-/// cells of a colour class so that their targets are disjoint.
+/// The accumulator shared by the workers of one colour class: N interleaved sums per target.
+struct Accumulator<'a, const N: usize> {
+    ptr: *mut f64,
+    len: usize,
+    _buf: std::marker::PhantomData<&'a mut [f64]>,
+}
+// SAFETY: within one colour class the workers add to disjoint grid points (see
+// `colour_classes`), so no two threads touch the same element; `add` checks bounds.
+unsafe impl<const N: usize> Send for Accumulator<'_, N> {}
+unsafe impl<const N: usize> Sync for Accumulator<'_, N> {}
+
+impl<const N: usize> Accumulator<'_, N> {
+    /// Add `values` to the N sums of `target`.
+    ///
+    /// # Safety
+    /// `target` is below the scatter's target count (cell weights are folded into the domain
+    /// by [`CellStencil`], vertices come from the topology), and only the workers of one colour
+    /// class call it concurrently, on disjoint targets. The bounds check of this inner loop
+    /// cost 3.6% of a field-loop run (callgrind), so it is a debug assertion.
+    #[inline(always)]
+    unsafe fn add(&self, target: usize, values: [f64; N]) {
+        let first = N * target;
+        debug_assert!(first + N <= self.len, "scatter target {target} out of range");
+        for (k, v) in values.into_iter().enumerate() {
+            // SAFETY: in bounds (the caller's contract), and no other worker touches it.
+            unsafe { *self.ptr.add(first + k) += v };
+        }
+    }
+}
+
+/// Scatter particle contributions: for each source cell, `visit(cell, acc)` adds to `acc`
+/// for every grid point its particles touch; `spacing` separates the cells of a colour
+/// class so that their targets are disjoint.
 fn scatter<const N: usize>(
     topo: &Topology,
     spacing: usize,
     targets: usize,
     out: [&mut [f64]; N],
     scratch: &mut TransferScratch,
-    visit: impl Fn(usize, &mut dyn FnMut(usize, [f64; N])) + Sync,
+    visit: impl Fn(usize, &Accumulator<'_, N>) + Sync,
 ) {
     let mut buf = std::mem::take(&mut scratch.buf);
     buf.clear();
     buf.resize(N * targets, 0.0);
-    let acc = Accumulator(buf.as_mut_ptr());
-    for class in scratch.classes(topo, spacing) {
-        class.par_iter().for_each(|&cell| {
-            visit(cell, &mut |target, values| {
-                for (k, v) in values.into_iter().enumerate() {
-                    // SAFETY: `target < targets` and no other worker of this class writes it.
-                    unsafe { acc.add(N * target + k, v) };
-                }
-            });
-        });
+    {
+        let acc = Accumulator::<N> { ptr: buf.as_mut_ptr(), len: buf.len(), _buf: std::marker::PhantomData };
+        for class in scratch.classes(topo, spacing) {
+            class.par_iter().for_each(|&cell| visit(cell, &acc));
+        }
     }
     for (k, o) in out.into_iter().enumerate() {
         o.par_iter_mut().enumerate().for_each(|(c, v)| *v = buf[N * c + k]);
@@ -112,19 +223,20 @@ fn scatter<const N: usize>(
 /// Per-cell sums `out_k[c] = sum_p S_pc q_k(p)` for N particle quantities at once (Eqs. 7a, 9).
 pub fn gather_cells<const N: usize>(
     mesh: &Mesh,
-    order: usize,
-    p: &Particles,
+    w: &Weights,
     index: &CellIndex,
     q: impl Fn(usize) -> [f64; N] + Sync,
     out: [&mut [f64]; N],
     scratch: &mut TransferScratch,
 ) {
     let topo = &mesh.topo;
-    let nx = topo.nx();
-    scatter(topo, 2 * reach(order) + 1, topo.ncells(), out, scratch, |cell, add| {
-        for k in index.start[cell]..index.start[cell + 1] {
-            let values = q(k);
-            CellStencil::new(order, topo.axes, p.xi[k], p.eta[k]).for_each(nx, |c, w| add(c, values.map(|v| w * v)));
+    let order = w.order;
+    scatter(topo, 2 * reach(order) + 1, topo.ncells(), out, scratch, |cell, acc| {
+        let particles = index.start[cell]..index.start[cell + 1];
+        match order {
+            2 => particles.for_each(|k| w.scatter_len::<3, N>(k, q(k), acc)),
+            1 => particles.for_each(|k| w.scatter_len::<2, N>(k, q(k), acc)),
+            _ => particles.for_each(|k| w.scatter_len::<1, N>(k, q(k), acc)),
         }
     });
 }
@@ -139,20 +251,22 @@ pub fn gather_vertices<const N: usize>(
     scratch: &mut TransferScratch,
 ) {
     let topo = &mesh.topo;
-    scatter(topo, 2, topo.nvertices(), out, scratch, |cell, add| {
+    scatter(topo, 2, topo.nvertices(), out, scratch, |cell, acc| {
         let vs = &topo.cell_vertices[cell];
         let (ci, cj) = topo.cell_ij(cell);
         for k in index.start[cell]..index.start[cell + 1] {
             let values = q(k);
             let w = vertex_weights(p.xi[k] - ci as f64, p.eta[k] - cj as f64);
             for corner in 0..4 {
-                add(vs[corner], values.map(|v| w[corner] * v));
+                // SAFETY: a cell's vertices exist, and the classes of spacing 2 share none.
+                unsafe { acc.add(vs[corner], values.map(|v| w[corner] * v)) };
             }
         }
     });
 }
 
-/// Value at a particle of N cell fields: `sum_c S_pc f_c`.
+/// Value at a point of N cell fields: `sum_c S_pc f_c` (the weights evaluated here; the
+/// particles' own are in [`Weights`]).
 #[inline]
 pub fn interpolate_cells<const N: usize>(mesh: &Mesh, order: usize, xi: f64, eta: f64, f: [&[f64]; N]) -> [f64; N] {
     let st = CellStencil::new(order, mesh.topo.axes, xi, eta);
@@ -207,22 +321,14 @@ pub fn vertex_moments(mesh: &Mesh, p: &Particles, index: &CellIndex, grid: &mut 
 pub fn cell_mass_magnetization(
     mesh: &Mesh,
     geom: &Geometry,
-    order: usize,
+    w: &Weights,
     p: &Particles,
     index: &CellIndex,
     grid: &mut GridState,
     scratch: &mut TransferScratch,
 ) {
     let m = &mut grid.m;
-    gather_cells(
-        mesh,
-        order,
-        p,
-        index,
-        |k| [p.mass[k], p.mux[k], p.muy[k], p.muz[k]],
-        [&mut grid.cmass, &mut m.x, &mut m.y, &mut m.z],
-        scratch,
-    );
+    gather_cells(mesh, w, index, |k| [p.mass[k], p.mux[k], p.muy[k], p.muz[k]], [&mut grid.cmass, &mut m.x, &mut m.y, &mut m.z], scratch);
     for c in 0..grid.cmass.len() {
         let iv = 1.0 / geom.volume[c];
         m.x[c] *= iv;
@@ -232,20 +338,20 @@ pub fn cell_mass_magnetization(
 }
 
 /// Cell mass only (scenes without field).
-pub fn cell_mass(mesh: &Mesh, order: usize, p: &Particles, index: &CellIndex, grid: &mut GridState, scratch: &mut TransferScratch) {
-    gather_cells(mesh, order, p, index, |k| [p.mass[k]], [&mut grid.cmass], scratch);
+pub fn cell_mass(mesh: &Mesh, w: &Weights, p: &Particles, index: &CellIndex, grid: &mut GridState, scratch: &mut TransferScratch) {
+    gather_cells(mesh, w, index, |k| [p.mass[k]], [&mut grid.cmass], scratch);
 }
 
 /// Cell specific internal energy, mass-weighted: I_c = sum_p m_p i_p S_pc / m_c.
 pub fn cell_internal_energy(
     mesh: &Mesh,
-    order: usize,
+    w: &Weights,
     p: &Particles,
     index: &CellIndex,
     grid: &mut GridState,
     scratch: &mut TransferScratch,
 ) {
-    gather_cells(mesh, order, p, index, |k| [p.mass[k] * p.eint[k]], [&mut grid.eint], scratch);
+    gather_cells(mesh, w, index, |k| [p.mass[k] * p.eint[k]], [&mut grid.eint], scratch);
     for c in 0..grid.cmass.len() {
         grid.eint[c] /= grid.cmass[c];
     }
@@ -268,8 +374,7 @@ pub struct LeastNorm {
 #[allow(clippy::too_many_arguments)]
 fn round_trip(
     mesh: &Mesh,
-    order: usize,
-    p: &Particles,
+    w: &Weights,
     index: &CellIndex,
     weight: &(dyn Fn(usize) -> f64 + Sync),
     at_particles: &mut [f64],
@@ -277,30 +382,26 @@ fn round_trip(
     l: &[f64],
     y: &mut [f64],
 ) {
-    at_particles.par_iter_mut().enumerate().for_each(|(k, t)| {
-        *t = interpolate_cells(mesh, order, p.xi[k], p.eta[k], [l])[0];
-    });
+    at_particles.par_iter_mut().enumerate().for_each(|(k, t)| *t = w.interpolate(k, [l])[0]);
     let at = &*at_particles;
-    gather_cells(mesh, order, p, index, |k| [weight(k) * at[k]], [y], transfer);
+    gather_cells(mesh, w, index, |k| [weight(k) * at[k]], [y], transfer);
 }
 
 impl LeastNorm {
-    fn prepare(&mut self, mesh: &Mesh, order: usize, p: &Particles, index: &CellIndex, weight: &(dyn Fn(usize) -> f64 + Sync)) {
+    fn prepare(&mut self, mesh: &Mesh, w: &Weights, index: &CellIndex, weight: &(dyn Fn(usize) -> f64 + Sync)) {
         let nc = mesh.ncells();
-        self.at_particles.resize(p.len(), 0.0);
+        self.at_particles.resize(w.len(), 0.0);
         self.lambda.resize(nc, 0.0);
         self.residual.resize(nc, 0.0);
         self.diagonal.resize(nc, 0.0);
         // Row sums sum_p w_p S_pc (N_c of Eq. 24 for unit weights).
         let diag = &mut self.diagonal;
-        gather_cells(mesh, order, p, index, |k| [weight(k)], [diag], &mut self.transfer);
+        gather_cells(mesh, w, index, |k| [weight(k)], [diag], &mut self.transfer);
     }
 
-    fn particle_values(&self, mesh: &Mesh, order: usize, p: &Particles, out: &mut [f64]) {
+    fn particle_values(&self, w: &Weights, out: &mut [f64]) {
         let l = &self.lambda;
-        out.par_iter_mut().enumerate().for_each(|(k, o)| {
-            *o = interpolate_cells(mesh, order, p.xi[k], p.eta[k], [l])[0];
-        });
+        out.par_iter_mut().enumerate().for_each(|(k, o)| *o = w.interpolate(k, [l])[0]);
     }
 
     /// Solve sum_p w_p S_pc d_p = r_c in the least-norm sense; writes d into `out` (per
@@ -309,21 +410,20 @@ impl LeastNorm {
     pub fn solve(
         &mut self,
         mesh: &Mesh,
-        order: usize,
-        p: &Particles,
+        w: &Weights,
         index: &CellIndex,
         weight: &(dyn Fn(usize) -> f64 + Sync),
         r: &[f64],
         tol: f64,
         out: &mut [f64],
     ) -> CgReport {
-        self.prepare(mesh, order, p, index, weight);
+        self.prepare(mesh, w, index, weight);
         let nc = mesh.ncells();
         let LeastNorm { at_particles, diagonal, lambda, cg, transfer, .. } = self;
-        let mut apply = |l: &[f64], y: &mut [f64]| round_trip(mesh, order, p, index, weight, at_particles, transfer, l, y);
+        let mut apply = |l: &[f64], y: &mut [f64]| round_trip(mesh, w, index, weight, at_particles, transfer, l, y);
         lambda.fill(0.0);
         let report = conjugate_gradient(&mut apply, diagonal, r, lambda, tol, 20 * nc + 200, cg);
-        self.particle_values(mesh, order, p, out);
+        self.particle_values(w, out);
         report
     }
 
@@ -335,15 +435,14 @@ impl LeastNorm {
     pub fn series(
         &mut self,
         mesh: &Mesh,
-        order: usize,
-        p: &Particles,
+        w: &Weights,
         index: &CellIndex,
         weight: &(dyn Fn(usize) -> f64 + Sync),
         r: &[f64],
         terms: usize,
         out: &mut [f64],
     ) -> f64 {
-        self.prepare(mesh, order, p, index, weight);
+        self.prepare(mesh, w, index, weight);
         let LeastNorm { at_particles, diagonal, lambda, residual, transfer, .. } = self;
         residual.copy_from_slice(r);
         lambda.fill(0.0);
@@ -356,13 +455,13 @@ impl LeastNorm {
                     lambda[c] += residual[c] / diagonal[c];
                 }
             }
-            round_trip(mesh, order, p, index, weight, at_particles, transfer, lambda, residual);
+            round_trip(mesh, w, index, weight, at_particles, transfer, lambda, residual);
             for c in 0..residual.len() {
                 residual[c] = r[c] - residual[c];
             }
             rel = if norm > 0.0 { residual.iter().map(|v| v * v).sum::<f64>().sqrt() / norm } else { 0.0 };
         }
-        self.particle_values(mesh, order, p, out);
+        self.particle_values(w, out);
         rel
     }
 }

@@ -4,7 +4,7 @@
 
 use flipmhd::mesh::{Boundaries, Geometry, Mesh, Side};
 use flipmhd_flip::particles::{CellIndex, Particles, Seeding, SortScratch};
-use flipmhd_flip::transfer::{gather_cells, interpolate_cells, LeastNorm, TransferScratch};
+use flipmhd_flip::transfer::{gather_cells, interpolate_cells, LeastNorm, TransferScratch, Weights};
 use rand::{RngExt, SeedableRng};
 
 struct Setup {
@@ -30,7 +30,7 @@ fn setup(boundaries: Boundaries) -> Setup {
 /// Particle increments back to the grid: sum_p S_pc d_p.
 fn to_grid(s: &Setup, order: usize, d: &[f64]) -> Vec<f64> {
     let mut out = vec![0.0; s.mesh.ncells()];
-    gather_cells(&s.mesh, order, &s.particles, &s.index, |k| [d[k]], [&mut out], &mut TransferScratch::default());
+    gather_cells(&s.mesh, &Weights::new(&s.mesh, order, &s.particles), &s.index, |k| [d[k]], [&mut out], &mut TransferScratch::default());
     out
 }
 
@@ -50,7 +50,15 @@ fn exact_inverse_reproduces_the_grid_change_and_the_lumped_one_does_not() {
             let np = s.particles.len();
             let tol = 1e-10;
             let mut exact = vec![0.0; np];
-            let report = LeastNorm::default().solve(&s.mesh, order, &s.particles, &s.index, &|_| 1.0, &s.change, tol, &mut exact);
+            let report = LeastNorm::default().solve(
+                &s.mesh,
+                &Weights::new(&s.mesh, order, &s.particles),
+                &s.index,
+                &|_| 1.0,
+                &s.change,
+                tol,
+                &mut exact,
+            );
             assert!(report.converged, "{report:?}");
             let back = to_grid(&s, order, &exact);
             assert!(relative(&back, &s.change) <= 2.0 * tol, "exact round trip {:e}", relative(&back, &s.change));
@@ -74,7 +82,15 @@ fn exact_inverse_reproduces_the_grid_change_and_the_lumped_one_does_not() {
             let mut series = vec![0.0; np];
             let mut previous = f64::INFINITY;
             for terms in [1, 2, 4, 8] {
-                let res = LeastNorm::default().series(&s.mesh, order, &s.particles, &s.index, &|_| 1.0, &s.change, terms, &mut series);
+                let res = LeastNorm::default().series(
+                    &s.mesh,
+                    &Weights::new(&s.mesh, order, &s.particles),
+                    &s.index,
+                    &|_| 1.0,
+                    &s.change,
+                    terms,
+                    &mut series,
+                );
                 if terms == 1 {
                     assert!(series.iter().zip(&lumped).all(|(a, b)| (a - b).abs() < 1e-12));
                 }

@@ -5,7 +5,7 @@ use flipmhd::mesh::{Axis, Boundaries, Geometry, Mesh, Side};
 use flipmhd::state::GridState;
 use flipmhd_flip::particles::{CellIndex, Particles, Seeding, SortScratch};
 use flipmhd_flip::shapes::CellStencil;
-use flipmhd_flip::transfer::{cell_mass, interpolate_vertices, vertex_moments, TransferScratch};
+use flipmhd_flip::transfer::{cell_mass, interpolate_vertices, vertex_moments, TransferScratch, Weights};
 use rand::{RngExt, SeedableRng};
 
 fn walls_periodic() -> Boundaries {
@@ -57,7 +57,7 @@ fn particle_grid_transfers_conserve_mass_and_momentum() {
     let mut scratch = TransferScratch::default();
     vertex_moments(&mesh, &p, &index, &mut grid, &mut scratch);
     for order in 0..=2 {
-        cell_mass(&mesh, order, &p, &index, &mut grid, &mut scratch);
+        cell_mass(&mesh, &Weights::new(&mesh, order, &p), &p, &index, &mut grid, &mut scratch);
         let rel = (grid.cmass.iter().sum::<f64>() - p.mass.iter().sum::<f64>()).abs() / p.mass.iter().sum::<f64>();
         assert!(rel < 1e-12, "cell mass, order {order}: {rel:e}");
     }
