@@ -14,6 +14,7 @@ use crate::projection::Projection;
 use crate::scene::file::Motion;
 use crate::scene::{Probe, Resolved, Scene, Settings};
 use crate::state::{FieldKind, GridState};
+use rayon::prelude::*;
 use std::time::Instant;
 
 /// Columns every history.csv has, in order.
@@ -615,28 +616,28 @@ impl Simulation {
                 *lim = l;
             }
         };
-        let mut alfven_rate: f64 = 0.0;
-        let mut acoustic_rate: f64 = 0.0;
-        let mut material_rate: f64 = 0.0;
-        let mut hmin = f64::INFINITY;
-        for c in 0..self.mesh.ncells() {
-            let h = self.geom.spacing[c];
-            hmin = hmin.min(h);
-            let vs = &topo.cell_vertices[c];
-            let umax = vs.iter().map(|&v| {
-                let u = self.grid.u.get(v);
-                (u[0] * u[0] + u[1] * u[1]).sqrt()
-            });
-            material_rate = material_rate.max(umax.fold(0.0, f64::max) / h);
-            let rho = self.grid.cmass[c] / self.geom.volume[c];
-            let b = self.grid.b.get(c);
-            let b2 = b[0] * b[0] + b[1] * b[1] + b[2] * b[2];
-            let cs2 = physics.sound_speed2(rho, self.grid.eint[c]);
-            acoustic_rate = acoustic_rate.max(((cs2 + b2 / rho).max(0.0)).sqrt() / h);
-            if physics.field.in_plane() {
-                alfven_rate = alfven_rate.max(((b[0] * b[0] + b[1] * b[1]) / rho).sqrt() / h);
-            }
-        }
+        // The per-cell limits as a parallel reduction: maxima and minima are exact in any
+        // order, so dt does not depend on the thread count.
+        let (grid, geom) = (&self.grid, &self.geom);
+        let in_plane = physics.field.in_plane();
+        let [hmin, material_rate, acoustic_rate, alfven_rate] = (0..self.mesh.ncells())
+            .into_par_iter()
+            .with_min_len(1024)
+            .map(|c| {
+                let h = geom.spacing[c];
+                let vs = &topo.cell_vertices[c];
+                let umax = vs.iter().map(|&v| {
+                    let u = grid.u.get(v);
+                    (u[0] * u[0] + u[1] * u[1]).sqrt()
+                });
+                let rho = grid.cmass[c] / geom.volume[c];
+                let b = grid.b.get(c);
+                let b2 = b[0] * b[0] + b[1] * b[1] + b[2] * b[2];
+                let cs2 = physics.sound_speed2(rho, grid.eint[c]);
+                let alfven = if in_plane { ((b[0] * b[0] + b[1] * b[1]) / rho).sqrt() / h } else { 0.0 };
+                [h, umax.fold(0.0, f64::max) / h, ((cs2 + b2 / rho).max(0.0)).sqrt() / h, alfven]
+            })
+            .reduce(|| [f64::INFINITY, 0.0, 0.0, 0.0], |x, y| [x[0].min(y[0]), x[1].max(y[1]), x[2].max(y[2]), x[3].max(y[3])]);
         if alfven_rate > 0.0 {
             self.stats.tension_dt_limit = self.stats.tension_dt_limit.min(m.alfven_courant / alfven_rate);
         }
