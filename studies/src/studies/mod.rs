@@ -36,7 +36,9 @@ mod tests {
     use crate::study::Options;
 
     #[test]
-    fn ported_plans_have_unique_file_safe_ids_and_quick_differs_from_full() {
+    fn plans_have_unique_file_safe_ids() {
+        // Quick and full plans may share ids (contact) and cases (rt): a stored record is loaded only
+        // for the very case planned (`study::store::load`), so they never mix.
         for study in super::all() {
             let quick = study.plan(&Options { quick: true }).expect("a quick plan");
             let full = study.plan(&Options { quick: false }).expect("a full plan");
@@ -49,8 +51,6 @@ mod tests {
                 ids.dedup();
                 assert_eq!(ids.len(), plan.len(), "{}: duplicate case ids", study.name());
             }
-            // A quick case never passes for a full one (their stored records never mix).
-            assert!(quick.iter().all(|q| full.iter().all(|f| f.1 != q.1)), "{}: a quick case equals a full one", study.name());
         }
     }
 }
