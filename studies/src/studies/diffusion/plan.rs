@@ -90,7 +90,9 @@ impl Method {
 /// Sizes of one variant (quick or full).
 #[derive(Clone, Debug, Serialize)]
 pub struct Sizes {
-    /// Wave runs: length, snapshot intervals (the step count is a multiple of it).
+    /// Wave runs: nominal length, snapshot intervals (odd and prime: with a stride of whole
+    /// steps between snapshots, see [`stride`], neither the spacing nor the end is a whole
+    /// number of cells moved unless every step is, at C = 1).
     pub t_end: f64,
     pub intervals: usize,
     pub meshes: Vec<usize>,
@@ -126,7 +128,7 @@ impl Sizes {
             // C = 0.5 (stable there in the full plan) and a shorter eta scan.
             Sizes {
                 t_end: 1.0,
-                intervals: 8,
+                intervals: 7,
                 meshes: vec![16],
                 flows: vec![2.0, 4.0],
                 courants: vec![0.2, 0.5, 1.0],
@@ -151,7 +153,7 @@ impl Sizes {
             rt_lumped.extend([(60, 0.3), (60, 1.0)]);
             Sizes {
                 t_end: 2.0,
-                intervals: 16,
+                intervals: 17,
                 meshes: vec![16, 32],
                 flows: vec![2.0, 4.0],
                 courants: vec![0.1, 0.2, 0.35, 0.5, 0.7, 1.0],
@@ -174,21 +176,14 @@ impl Sizes {
         }
     }
 
-    /// The fixed step nearest dt0 that divides the run into a multiple of the snapshot intervals.
-    pub fn whole_step(&self, dt0: f64) -> f64 {
-        let per = self.t_end / self.intervals as f64;
-        let m = (per / dt0).round().max(1.0);
-        per / m
-    }
-
-    /// The step of the C sweep at mesh n, flow u and Courant number c.
+    /// The step of the C sweep at mesh n, flow u and Courant number c: C dx / U.
     pub fn sweep_dt(&self, n: usize, u: f64, c: f64) -> f64 {
-        self.whole_step(c / (n as f64 * u))
+        c / (n as f64 * u)
     }
 
     /// The fixed step dt = dx / 8 of the flow sweep at mesh n.
     pub fn fixed_dt(&self, n: usize) -> f64 {
-        self.whole_step(1.0 / (8.0 * n as f64))
+        1.0 / (8.0 * n as f64)
     }
 
     /// The meshes of the RT lumped ladders, in plan order.
@@ -208,8 +203,8 @@ pub struct Wave {
     pub u: f64,
     pub dt: f64,
     pub eta: f64,
-    /// Length of the run and number of snapshot intervals.
-    pub t_end: f64,
+    /// Steps between snapshots, and snapshot intervals: the run ends at intervals x stride x dt.
+    pub stride: usize,
     pub intervals: usize,
 }
 
@@ -223,13 +218,23 @@ impl Wave {
         self.u * self.dt / self.dx()
     }
 
+    pub fn t_end(&self) -> f64 {
+        (self.intervals * self.stride) as f64 * self.dt
+    }
+
+    /// Cells the flow has moved at the end of the run (FLIP's particles sit at their starting
+    /// offsets where this is a whole number).
+    pub fn cells_moved(&self) -> f64 {
+        self.u * self.t_end() / self.dx()
+    }
+
     /// Whether this is the run (method, n, u, dt, eta) (dt to a relative 1e-9).
     pub fn is(&self, method: Method, n: usize, u: f64, dt: f64, eta: f64) -> bool {
         self.method == method && self.n == n && key(self.u) == key(u) && (self.dt / dt - 1.0).abs() < 1e-9 && key(self.eta) == key(eta)
     }
 
     fn spec(&self, id: String) -> CaseSpec {
-        let times: Vec<String> = (0..=self.intervals).map(|j| format!("{:?}", self.t_end * j as f64 / self.intervals as f64)).collect();
+        let times: Vec<String> = (0..=self.intervals).map(|j| format!("{:?}", (j * self.stride) as f64 * self.dt)).collect();
         let s = CaseSpec::new(id, "expr.toml", &[])
             .with("scene.params.rho=1.0")
             .with("scene.params.p=0.6")
@@ -241,7 +246,7 @@ impl Wave {
             .with(format!("mesh.nx={}", self.n))
             .with(format!("mesh.ny={THIN}"))
             .with(format!("mesh.extent=[[0.0, 1.0], [0.0, {:?}]]", THIN as f64 / self.n as f64))
-            .with(format!("scene.t_end={:?}", self.t_end))
+            .with(format!("scene.t_end={:?}", self.t_end()))
             .with(format!("method.dt={:?}", self.dt))
             .with(format!("output.snapshots=[{}]", times.join(", ")));
         let s = self.method.overrides(s);
@@ -388,12 +393,31 @@ pub fn ladder(sizes: &Sizes) -> (Vec<Rung>, Vec<Skipped>) {
     (rungs, skipped)
 }
 
+/// Distance of x from the nearest whole number.
+pub fn off_grid(x: f64) -> f64 {
+    (x - x.round()).abs()
+}
+
+/// Steps between snapshots for a run at Courant number c and step dt: the stride nearest the
+/// nominal t_end / (intervals dt) whose snapshot spacing and end are at least 0.12 cell from a
+/// whole number of cells moved (the one farthest from it if none is). At C = 1 every step moves one
+/// cell, so no stride helps: the nominal one is kept.
+fn stride(sizes: &Sizes, c: f64, dt: f64) -> usize {
+    let nominal = sizes.t_end / (sizes.intervals as f64 * dt);
+    let score = |s: usize| off_grid(c * s as f64).min(off_grid(c * (s * sizes.intervals) as f64));
+    let mut candidates: Vec<usize> = ((nominal.round() as usize).saturating_sub(4).max(1)..=nominal.round() as usize + 4).collect();
+    candidates.sort_by(|a, b| (*a as f64 - nominal).abs().total_cmp(&(*b as f64 - nominal).abs()));
+    let best = candidates.iter().copied().fold(candidates[0], |b, s| if score(s) > score(b) + 1e-9 { s } else { b });
+    candidates.into_iter().find(|&s| score(s) >= 0.12).unwrap_or(best)
+}
+
 /// The wave runs, each once, in plan order: the C sweep, the flow sweep, the ladder.
 fn waves(sizes: &Sizes) -> Vec<Wave> {
     let mut waves: Vec<Wave> = Vec::new();
     let mut push = |method, n, u, dt, eta| {
         if !waves.iter().any(|w| w.is(method, n, u, dt, eta)) {
-            waves.push(Wave { method, n, u, dt, eta, t_end: sizes.t_end, intervals: sizes.intervals });
+            let stride = stride(sizes, u * dt * n as f64, dt);
+            waves.push(Wave { method, n, u, dt, eta, stride, intervals: sizes.intervals });
         }
     };
     for &n in &sizes.meshes {
@@ -454,11 +478,17 @@ mod tests {
     use super::*;
 
     #[test]
-    fn whole_steps_divide_the_snapshot_interval() {
-        let sizes = Sizes::new(false);
-        let dt = sizes.whole_step(0.35 / 32.0);
-        let per = sizes.t_end / sizes.intervals as f64;
-        assert!(((per / dt) - (per / dt).round()).abs() < 1e-9);
-        assert!((dt * 32.0 / 0.35 - 1.0).abs() < 0.25);
+    fn wave_samples_are_off_the_grid_below_c_1() {
+        for quick in [true, false] {
+            let cases = plan(&Options { quick });
+            let waves: Vec<Wave> = cases.iter().filter_map(|c| if let Run::Wave(w) = c.run { Some(w) } else { None }).collect();
+            for w in waves.iter().filter(|w| w.u > 0.0 && w.courant() < 0.99) {
+                let (spacing, end) = (off_grid(w.courant() * w.stride as f64), off_grid(w.cells_moved()));
+                assert!(spacing >= 0.1 && end >= 0.1, "{w:?}: snapshot spacing {spacing}, end {end} cells off the grid");
+                assert!((w.t_end() / Sizes::new(quick).t_end - 1.0).abs() < 0.15, "{w:?}");
+            }
+            // At C = 1 every step moves a whole cell: the plan keeps such runs (PPM's exact shift).
+            assert!(waves.iter().any(|w| (w.courant() - 1.0).abs() < 1e-12));
+        }
     }
 }

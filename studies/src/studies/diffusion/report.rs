@@ -74,10 +74,14 @@ fn wave_intro(f: &Findings) -> String {
          ### (b) Alfven wave carried by a uniform flow\n\n\
          A shear Alfven wave (rho = 1, B0 = 1 along x, so A = 1; sound speed 1; perturbation u_z = {AMPLITUDE:e} cos(kx), \
          B_z = -u_z, travelling at +A; one wavelength in [0, 1] x [0, 4/N] with N = {meshes:?} cells per wavelength and 4 across; \
-         periodic; no viscosity; the `expr` scene) in a uniform flow U along k, run to t = {t_end} ({t_end} Alfven periods) with \
-         {snaps} snapshots. The coupled u_z, B_z of the wave decay at eta k^2 / 2; gamma is the damping rate of \
+         periodic; no viscosity; the `expr` scene) in a uniform flow U along k, run for about t = {t_end} ({t_end} Alfven periods) \
+         with {snaps} snapshots. The coupled u_z, B_z of the wave decay at eta k^2 / 2; gamma is the damping rate of \
          sqrt(|u_z mode|^2 + |B_z mode|^2) fitted over all snapshots, eta_num = 2 gamma / k^2 and grid Rm = U dx / eta_num with \
-         C = U dt / dx (dt fixed, rounded so that the snapshot interval is a whole number of steps). Where the damping is within \
+         C = U dt / dx (dt = C dx / U exactly). **Changed on purpose (issue 11):** the snapshots are a whole number of steps \
+         apart, chosen so that below C = 1 neither their spacing nor the end of the run is a whole number of cells moved (every \
+         run's `cells_moved` at its end is in `wave_runs.csv`); before, at the integer flow speeds every snapshot fell on a whole \
+         number of cells, where FLIP's particles sit at their starting offsets. At C = 1 every step moves one cell, for both \
+         methods, and PPM's remap is an exact shift: its values there are named as such. Where the damping is within \
          two standard errors of zero the table gives the two-sigma lower bound and the figures leave the point out.\n\n",
         runs = f.runs,
         wall = f.wall_s,
@@ -89,14 +93,14 @@ fn wave_intro(f: &Findings) -> String {
 
 fn wave_grid_rm(f: &Findings) -> String {
     let h = &f.wave.headline;
-    let (n_lo, n_hi, u0, u1) = (h.n_coarse, h.n_fine, h.u, f.plan.flows[1]);
+    let (n_hi, u0, u1) = (h.n_fine, h.u, f.plan.flows[1]);
     let cross = if h.ppm_exceeds_lumped_from_c.is_finite() {
         format!("C = {:.2}", h.ppm_exceeds_lumped_from_c)
     } else {
         "no C of the sweep".to_string()
     };
     format!(
-        "![grid Rm, coarse mesh](grid_rm_vs_c_n{n_lo}.png)\n\n![grid Rm, fine mesh](grid_rm_vs_c_n{n_hi}.png)\n\n{table}\n\
+        "{figures}{table}\n\
          FLIP's damping is the same with the lumped, series and exact inverses (exact/lumped grid Rm {el_lo:.2} to \
          {el_hi:.2}): the factor of ten asked of the exact inverse is not there. The damping grows with dt and does \
          not depend on U: grid Rm falls with C (log-log slope {slope_l:+.2} at {n_hi} cells, U = {u0}; Eq. 29 has +1) and at the \
@@ -108,6 +112,7 @@ fn wave_grid_rm(f: &Findings) -> String {
          U = {u0}: {ppm_u_lo:.2} to {ppm_u_hi:.2} below C = 1), since its remap error per step depends on C and k dx; at C = 1 the \
          remap shifts by exactly one cell and the damping vanishes. At C = {c_s:.2} ({n_hi} cells, U = {u0}) PPM's grid Rm is \
          {pl} against FLIP's {rm_l}; at C = {c_b:.2}, {pb} against {lb}; PPM's exceeds FLIP's from {cross} up.\n\n",
+        figures = f.wave.grid_rm.iter().map(|g| format!("![grid Rm, {0} cells](grid_rm_vs_c_n{0}.png)\n\n", g.n)).collect::<String>(),
         table = grid_rm_table(f),
         el_lo = h.exact_over_lumped_range.0,
         el_hi = h.exact_over_lumped_range.1,
@@ -562,6 +567,8 @@ fn wave_runs(f: &Findings) -> Table {
         "grid_rm",
         "speed_rel_err",
         "steps",
+        "t_end",
+        "cells_moved",
         "wall_s",
         "time_per_step_s",
     ];
@@ -581,6 +588,8 @@ fn wave_runs(f: &Findings) -> Table {
             r.grid_rm,
             r.speed_err,
             r.steps,
+            w.t_end(),
+            w.cells_moved(),
             r.wall_s,
             r.time_per_step,
         ])
