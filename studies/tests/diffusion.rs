@@ -28,15 +28,20 @@ fn diffusion_quick_measures_grid_rm_and_the_double_interpolation() {
     assert!(num(&r[0]) > 0.8 && num(&r[1]) < 1.25, "exact/lumped {r}");
     // ... nor, at a fixed step, on the flow speed (FLIP), while PPM's does.
     let f = &h["sweep_lumped"];
-    assert!((num(&f[2]) / num(&f[0]) - 1.0).abs() < 0.2, "FLIP eta_num {f}");
+    assert!((num(&f[2]["value"]) / num(&f[0]["value"]) - 1.0).abs() < 0.2, "FLIP eta_num {f}");
+    // PPM's eta_num at U = 2 is a measurement (above twice its error) more than ten times the
+    // bound at rest, where nothing is remapped.
     let p = &h["sweep_ppm"];
-    assert!(num(&p[1]) > 10.0 * num(&p[0]), "PPM eta_num {p}");
-    // FLIP's damping-based grid Rm falls with C (Eq. 29 would have it rise).
-    assert!(num(&h["slope_lumped_fine"]) < -0.5);
+    assert!(num(&p[1]["value"]) > 2.0 * num(&p[1]["se"]), "PPM eta_num {p}");
+    assert!(num(&p[1]["value"]) > 10.0 * (num(&p[0]["value"]).abs() + 2.0 * num(&p[0]["se"])), "PPM eta_num {p}");
+    // FLIP's damping-based grid Rm falls with C (Eq. 29 would have it rise), by more than twice
+    // the slope's standard error.
+    let slope = &h["slope_lumped_fine"];
+    assert!(num(&slope["value"]) < -0.5 && num(&slope["value"]) + 2.0 * num(&slope["se"]) < 0.0, "slope {slope}");
     // Table I row 4: the lumped inverse grows, the exact one hardly.
     let row4 = &rt["row4"];
     assert!(num(&row4["lumped"]) > 0.1, "lumped {}", row4["lumped"]);
-    assert!(num(&row4["exact"]) < 0.025, "exact {}", row4["exact"]);
+    assert!(num(&row4["exact"]) + 2.0 * num(&row4["exact_se"]) < 0.025, "exact {}", row4["exact"]);
     assert!(num(&row4["series"]) < num(&row4["lumped"]));
     // The paper's doubling procedure on the exact inverse's own rate: at least ten times the
     // lumped inverse's grid Rm at the same C (the target), and a bracketed value.

@@ -12,6 +12,26 @@ use serde::Serialize;
 use std::collections::BTreeMap;
 use std::f64::consts::PI;
 
+/// A measured value and its standard error.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
+pub struct Est {
+    pub value: f64,
+    pub se: f64,
+}
+
+impl Est {
+    pub fn new(value: f64, se: f64) -> Est {
+        Est { value, se }
+    }
+
+    /// At least twice its standard error from zero.
+    pub fn significant(&self) -> bool {
+        self.value.abs() >= 2.0 * self.se
+    }
+
+    const NAN: Est = Est { value: f64::NAN, se: f64::NAN };
+}
+
 /// What a wave run measured.
 #[derive(Clone, Copy, Debug, Serialize)]
 pub struct WaveRun {
@@ -22,12 +42,16 @@ pub struct WaveRun {
     /// Amplitude damping rate and its standard error (least squares of log amplitude).
     pub gamma: f64,
     pub gamma_se: f64,
-    /// eta_num = 2 gamma / k^2.
+    /// eta_num = 2 gamma / k^2 and its standard error.
     pub eta_num: f64,
-    /// U dx / eta_num (NaN at U = 0).
+    pub eta_num_se: f64,
+    /// U dx / eta_num (NaN at U = 0) and its standard error (relative: that of gamma).
     pub grid_rm: f64,
-    /// (omega_num - omega) / (k A): the relative error of the wave speed in the fluid frame.
+    pub grid_rm_se: f64,
+    /// (omega_num - omega) / (k A): the relative error of the wave speed in the fluid frame,
+    /// and its standard error (of the phase fit).
     pub speed_err: f64,
+    pub speed_err_se: f64,
     pub steps: f64,
     /// Wall time of the run and per step (s; not serialised: cost).
     #[serde(skip)]
@@ -45,6 +69,16 @@ impl WaveRun {
     /// Grid Rm as the tables compute it, U / (N eta_num).
     pub fn grid_rm_per_cell(&self) -> f64 {
         self.wave.u / (self.wave.n as f64 * self.eta_num)
+    }
+
+    /// The grid Rm with its standard error (meaningful where the damping is significant).
+    pub fn grid_rm_est(&self) -> Est {
+        let rm = self.grid_rm_per_cell();
+        Est::new(rm, (rm * self.gamma_se / self.gamma).abs())
+    }
+
+    pub fn eta_num_est(&self) -> Est {
+        Est::new(self.eta_num, self.eta_num_se)
     }
 
     /// The two-sigma lower bound of the grid Rm where the damping is not significant.
@@ -76,17 +110,21 @@ fn wave_run(wave: Wave, r: &WaveResult, cost: &Cost) -> WaveRun {
         phase.push((m.t, d));
     }
     let (slope, se) = fit::line(&amp).map_or((f64::NAN, f64::NAN), |l| (l.slope, l.slope_se));
-    let dphase = fit::line(&phase).map_or(f64::NAN, |l| l.slope);
+    let (dphase, dphase_se) = fit::line(&phase).map_or((f64::NAN, f64::NAN), |l| (l.slope, l.slope_se));
     let gamma = -slope;
     let eta_num = 2.0 * gamma / (K * K);
+    let grid_rm = if wave.u > 0.0 { wave.u * wave.dx() / eta_num } else { f64::NAN };
     WaveRun {
         wave,
         c: wave.courant(),
         gamma,
         gamma_se: se,
         eta_num,
-        grid_rm: if wave.u > 0.0 { wave.u * wave.dx() / eta_num } else { f64::NAN },
+        eta_num_se: 2.0 * se / (K * K),
+        grid_rm,
+        grid_rm_se: (grid_rm * se / gamma).abs(),
         speed_err: -dphase / (K * ALFVEN),
+        speed_err_se: dphase_se / (K * ALFVEN),
         steps: r.steps,
         wall_s: cost.wall_s,
         time_per_step: cost.wall_s / r.steps,
@@ -132,8 +170,16 @@ pub struct CbCurve {
     pub n: usize,
     #[serde(rename = "U")]
     pub u: f64,
-    /// (C, c_B).
-    pub points: Vec<(f64, f64)>,
+    pub points: Vec<CbPoint>,
+}
+
+/// c_B at one C, with its standard error from the two phase fits.
+#[derive(Clone, Copy, Debug, Serialize)]
+pub struct CbPoint {
+    #[serde(rename = "C")]
+    pub c: f64,
+    pub c_b: f64,
+    pub se: f64,
 }
 
 /// The double-interpolation coefficient over every C, U and mesh.
@@ -143,9 +189,14 @@ pub struct DoubleInterpolation {
     pub lumped_range: (f64, f64),
     pub series_mean: f64,
     pub series_range: (f64, f64),
+    /// Standard errors of the means (from each run's, taken as independent) and the largest
+    /// error of one run's c_B.
+    pub lumped_mean_se: f64,
+    pub series_mean_se: f64,
+    pub lumped_largest_se: f64,
     pub lumped_over_series: f64,
-    /// (mesh, mean c_B of the series inverse).
-    pub series_by_mesh: Vec<(usize, f64)>,
+    /// (mesh, mean c_B of the series inverse and its standard error).
+    pub series_by_mesh: Vec<(usize, Est)>,
     pub curves: Vec<CbCurve>,
 }
 
@@ -178,11 +229,20 @@ pub struct LadderFit {
     /// Index of C in the plan's ladder C values.
     pub c_index: usize,
     pub gamma_eta0: f64,
-    /// Slope of the added damping against eta k^2 / 2 (through the origin).
+    pub gamma_eta0_se: f64,
+    /// Slope of the added damping against eta k^2 / 2 (through the origin), its error.
     pub slope_over_theory: f64,
-    /// eta* = gamma(0) / (slope k^2 / 2), its Rm and grid Rm.
+    pub slope_se: f64,
+    /// k'^2 / k^2 of the resistive step's operator on this mesh: for a mode uniform in y the
+    /// vertex current and the cell curl make the 3-point Laplacian, k'^2 = (2/dx)^2 sin^2(k dx/2).
+    pub discrete_k2_over_k2: f64,
+    /// eta* = gamma(0) / (slope k^2 / 2), its Rm and grid Rm; the Rm's standard error (from
+    /// those of gamma(0) and the slope), and where gamma(0) is below twice its error the lower
+    /// bound of Rm* from gamma(0) + 2 se.
     pub eta_equivalent: f64,
     pub rm_equivalent: f64,
+    pub rm_equivalent_se: f64,
+    pub rm_equivalent_bound: Option<f64>,
     pub grid_rm_equivalent: f64,
     pub rungs: Vec<Rung>,
 }
@@ -212,12 +272,27 @@ impl TableRow {
     }
 }
 
-/// A grid Rm at the smallest and the largest C of the sweep.
+/// A grid Rm at the smallest and the largest C of the sweep, with its error; where the
+/// damping is below twice its error, `bound` is the two-sigma lower bound of the grid Rm.
 #[derive(Clone, Copy, Debug, Serialize)]
 pub struct AtC {
     #[serde(rename = "C")]
     pub c: f64,
     pub grid_rm: f64,
+    pub grid_rm_se: f64,
+    pub bound: Option<f64>,
+}
+
+impl AtC {
+    fn of(c: f64, r: Option<WaveRun>) -> AtC {
+        let e = r.map_or(Est::NAN, |r| r.grid_rm_est());
+        AtC { c, grid_rm: e.value, grid_rm_se: e.se, bound: r.filter(|r| !r.significant()).map(|r| r.grid_rm_bound_per_cell()) }
+    }
+
+    /// The grid Rm, or its lower bound: what can be compared.
+    pub fn at_least(&self) -> f64 {
+        self.bound.unwrap_or(self.grid_rm)
+    }
 }
 
 /// The headline wave numbers: finest mesh, first flow, unless named otherwise.
@@ -232,24 +307,25 @@ pub struct Headline {
     pub ppm_c_small: AtC,
     pub ppm_c_big: AtC,
     /// At the second flow speed, smallest C.
-    pub lumped_u2_c_small: f64,
-    pub ppm_u2_c_small: f64,
-    pub lumped_coarse_c_small: f64,
+    pub lumped_u2_c_small: AtC,
+    pub ppm_u2_c_small: AtC,
+    pub lumped_coarse_c_small: AtC,
     /// The smallest C of the sweep from which PPM's grid Rm exceeds FLIP's (NaN: none).
     pub ppm_exceeds_lumped_from_c: f64,
-    /// Log-log slopes of grid Rm against C.
-    pub slope_lumped_fine: f64,
-    pub slope_exact_fine: f64,
-    pub slope_ppm_fine: f64,
-    pub slope_lumped_coarse: f64,
-    pub slope_ppm_coarse: f64,
+    /// Log-log slopes of grid Rm against C (over the C with a significant damping).
+    pub slope_lumped_fine: Est,
+    pub slope_exact_fine: Est,
+    pub slope_ppm_fine: Est,
+    pub slope_lumped_coarse: Est,
+    pub slope_ppm_coarse: Est,
+    /// Over the rows where both dampings are significant.
     pub exact_over_lumped_range: (f64, f64),
     /// PPM's grid Rm at the second over the first flow speed, below C = 1.
     pub ppm_u_ratio_range: (f64, f64),
     /// eta_num at dt = dx / 8, finest mesh: U = 0, U = 2, the largest U.
-    pub sweep_lumped: [f64; 3],
-    pub sweep_exact: [f64; 3],
-    pub sweep_ppm: [f64; 3],
+    pub sweep_lumped: [Est; 3],
+    pub sweep_exact: [Est; 3],
+    pub sweep_ppm: [Est; 3],
     /// Time per step over the lumped inverse's (not serialised: cost).
     #[serde(skip)]
     pub cost_exact_range: (f64, f64),
@@ -276,8 +352,10 @@ pub struct RtRun {
     #[serde(flatten)]
     pub rt: Rt,
     pub c_actual: f64,
-    /// Growth rate of sqrt(enstrophy) on [RT_T0, fit_t1] (NaN for a stopped run).
+    /// Growth rate of sqrt(enstrophy) on [RT_T0, fit_t1] (NaN for a stopped run) and the
+    /// fit's standard error.
     pub gamma: f64,
+    pub gamma_se: f64,
     pub fit_t1: f64,
     pub stopped: Option<String>,
     /// Wall time of the run and per step (s; not serialised: cost).
@@ -298,11 +376,13 @@ fn rt_run(rt: Rt, r: &RtResult, cost: &Cost) -> RtRun {
     let c_actual = rt.alfven() * (r.t_done / r.steps) / rt.dy();
     let (wall_s, time_per_step) = (cost.wall_s, cost.wall_s / r.steps);
     if r.stopped.is_some() {
-        return RtRun { rt, c_actual, gamma: f64::NAN, fit_t1: f64::NAN, stopped: r.stopped.clone(), wall_s, time_per_step };
+        let stopped = r.stopped.clone();
+        return RtRun { rt, c_actual, gamma: f64::NAN, gamma_se: f64::NAN, fit_t1: f64::NAN, stopped, wall_s, time_per_step };
     }
     let t1 = r.enstrophy.iter().find(|&&(t, e)| t > RT_T0 && e.sqrt() > LINEAR_LIMIT).map_or(RT_T1, |&(t, _)| t.min(RT_T1));
-    let gamma = 0.5 * fit::log_slope(&r.enstrophy, RT_T0, t1);
-    RtRun { rt, c_actual, gamma, fit_t1: t1, stopped: None, wall_s, time_per_step }
+    let line = fit::log_line(&r.enstrophy, RT_T0, t1);
+    let (gamma, gamma_se) = line.map_or((f64::NAN, f64::NAN), |l| (0.5 * l.slope, 0.5 * l.slope_se));
+    RtRun { rt, c_actual, gamma, gamma_se, fit_t1: t1, stopped: None, wall_s, time_per_step }
 }
 
 /// The RT runs, found by what they are.
@@ -315,6 +395,10 @@ impl Rts<'_> {
 
     fn gamma(&self, m: Method, field: f64, nx: usize, c: f64, eta: f64) -> f64 {
         self.find(m, field, nx, c, eta).map_or(f64::NAN, |r| r.gamma)
+    }
+
+    fn gamma_se(&self, m: Method, field: f64, nx: usize, c: f64, eta: f64) -> f64 {
+        self.find(m, field, nx, c, eta).map_or(f64::NAN, |r| r.gamma_se)
     }
 
     /// (eta, gamma) of a method's eta scan at row 3.
@@ -331,6 +415,15 @@ pub struct RtRm {
     #[serde(rename = "C")]
     pub c: f64,
     pub lumped_gamma_eta0: f64,
+    /// Standard errors of the three rates at eta = 0.
+    pub lumped_gamma_eta0_se: f64,
+    pub exact_gamma_eta0_se: f64,
+    pub ppm_gamma_eta0_se: f64,
+    /// The etas of the scan runs whose rates bracket each crossing (the crossing is
+    /// interpolated between them, linearly in log eta).
+    pub eta_double_bracket: [f64; 2],
+    pub eta_equivalent_bracket: [f64; 2],
+    pub ppm_eta_double_bracket: [f64; 2],
     pub eta_double: f64,
     pub rm_double: f64,
     pub grid_rm_double: f64,
@@ -364,6 +457,11 @@ impl RtRm {
     }
 }
 
+/// The etas of the first two scan runs (in scan order) whose rates bracket `target`.
+fn crossing_bracket(scan: &[(f64, f64)], target: f64) -> [f64; 2] {
+    scan.windows(2).find(|w| (w[0].1 - target) * (w[1].1 - target) <= 0.0).map_or([f64::NAN; 2], |w| [w[0].0, w[1].0])
+}
+
 fn rt_rm(rts: &Rts, sizes: &Sizes, nx: usize, c: f64) -> RtRm {
     let (alfven3, lambda, dy) = (ROW3.sqrt(), 2.0 * PI, 2.0 * PI / (nx / 2) as f64);
     let scan = rts.scan(Method::Lumped, nx, c, &sizes.rt_eta_lumped);
@@ -378,8 +476,7 @@ fn rt_rm(rts: &Rts, sizes: &Sizes, nx: usize, c: f64) -> RtRm {
     // Where the exact scan's first eta > 0 already more than doubles the rate, that eta is
     // only an upper bound.
     let exact_bound = exact_scan.get(1).is_some_and(|p| p.1 >= 2.0 * ge0);
-    let bracket =
-        exact_scan.windows(2).find(|w| (w[0].1 - 2.0 * ge0) * (w[1].1 - 2.0 * ge0) <= 0.0).map_or([f64::NAN; 2], |w| [w[0].0, w[1].0]);
+    let bracket = crossing_bracket(&exact_scan, 2.0 * ge0);
     let eta_double_exact = match exact_scan.get(1) {
         Some(p) if exact_bound => p.0,
         _ if exact_scan.is_empty() => f64::NAN,
@@ -392,6 +489,12 @@ fn rt_rm(rts: &Rts, sizes: &Sizes, nx: usize, c: f64) -> RtRm {
         ny: nx / 2,
         c,
         lumped_gamma_eta0: g0,
+        lumped_gamma_eta0_se: rts.gamma_se(Method::Lumped, ROW3, nx, c, 0.0),
+        exact_gamma_eta0_se: rts.gamma_se(Method::Exact, ROW3, nx, c, 0.0),
+        ppm_gamma_eta0_se: rts.gamma_se(Method::Ppm, ROW3, nx, c, 0.0),
+        eta_double_bracket: crossing_bracket(&scan, 2.0 * g0),
+        eta_equivalent_bracket: crossing_bracket(&exact_scan, g0),
+        ppm_eta_double_bracket: crossing_bracket(&ppm_scan, 2.0 * gp0),
         eta_double,
         rm_double: rm(eta_double),
         grid_rm_double: grid(eta_double),
@@ -422,6 +525,9 @@ pub struct Row4 {
     pub lumped: f64,
     pub series: f64,
     pub exact: f64,
+    pub lumped_se: f64,
+    pub series_se: f64,
+    pub exact_se: f64,
 }
 
 /// What the RT runs showed.
@@ -490,24 +596,33 @@ fn grid_rm(w: &Waves, sizes: &Sizes) -> (Vec<GridRmMesh>, BTreeMap<String, CbCur
                         if let Some(e) = w.find(Method::Exact, n, u, dt, 0.0) {
                             let r = (1.0 + f.speed_err) / (1.0 + e.speed_err);
                             let cb = (1.0 - r * r) / (K * dx).powi(2);
+                            let dr = ((f.speed_err_se / (1.0 + e.speed_err)).powi(2)
+                                + ((1.0 + f.speed_err) * e.speed_err_se / (1.0 + e.speed_err).powi(2)).powi(2))
+                            .sqrt();
+                            let se = 2.0 * r * dr / (K * dx).powi(2);
                             let curve =
                                 c_b.entry(format!("{} n{n} U{u}", m.key())).or_insert(CbCurve { method: m, n, u, points: Vec::new() });
-                            curve.points.push((cc, cb));
+                            curve.points.push(CbPoint { c: cc, c_b: cb, se });
                         }
                     }
                 }
             }
         }
         let first: Vec<f64> =
-            c_b.get(&format!("lumped n{n} U{}", sizes.flows[0])).map(|v| v.points.iter().map(|p| p.1).collect()).unwrap_or_default();
+            c_b.get(&format!("lumped n{n} U{}", sizes.flows[0])).map(|v| v.points.iter().map(|p| p.c_b).collect()).unwrap_or_default();
         meshes.push(GridRmMesh { n, points, c_b_first_flow: mean(&first) });
     }
     (meshes, c_b)
 }
 
 fn double_interpolation(c_b: BTreeMap<String, CbCurve>, sizes: &Sizes) -> DoubleInterpolation {
-    let values = |prefix: &str| -> Vec<f64> {
-        c_b.iter().filter(|(k, _)| k.starts_with(prefix)).flat_map(|(_, v)| v.points.iter().map(|p| p.1)).collect()
+    let points = |prefix: &str| -> Vec<CbPoint> {
+        c_b.iter().filter(|(k, _)| k.starts_with(prefix)).flat_map(|(_, v)| v.points.iter().copied()).collect()
+    };
+    let values = |prefix: &str| -> Vec<f64> { points(prefix).iter().map(|p| p.c_b).collect() };
+    let mean_se = |prefix: &str| {
+        let p = points(prefix);
+        p.iter().map(|q| q.se * q.se).sum::<f64>().sqrt() / p.len().max(1) as f64
     };
     let (lumped, series) = (values("lumped"), values("series"));
     let (lumped_mean, series_mean) = (mean(&lumped), mean(&series));
@@ -516,8 +631,18 @@ fn double_interpolation(c_b: BTreeMap<String, CbCurve>, sizes: &Sizes) -> Double
         lumped_range: span(&lumped),
         series_mean,
         series_range: span(&series),
+        lumped_mean_se: mean_se("lumped"),
+        series_mean_se: mean_se("series"),
+        lumped_largest_se: points("lumped").iter().map(|p| p.se).fold(0.0, f64::max),
         lumped_over_series: lumped_mean / series_mean,
-        series_by_mesh: sizes.meshes.iter().map(|&n| (n, mean(&values(&format!("series n{n} "))))).collect(),
+        series_by_mesh: sizes
+            .meshes
+            .iter()
+            .map(|&n| {
+                let prefix = format!("series n{n} ");
+                (n, Est::new(mean(&values(&prefix)), mean_se(&prefix)))
+            })
+            .collect(),
         curves: c_b.into_values().collect(),
     }
 }
@@ -550,17 +675,26 @@ fn ladder_fits(w: &Waves, sizes: &Sizes) -> Vec<LadderFit> {
                     })
                     .collect();
                 let xy: Vec<(f64, f64)> = rungs.iter().map(|r| (0.5 * r.eta * K * K, r.gamma_added)).collect();
-                let s = fit::through_origin(&xy).map_or(f64::NAN, |f| f.slope);
+                let (s, s_se) = fit::through_origin(&xy).map_or((f64::NAN, f64::NAN), |f| (f.slope, f.slope_se));
                 let eta_star = base.gamma / (s * 0.5 * K * K);
+                let rm = LADDER_U / eta_star;
+                let rel = ((base.gamma_se / base.gamma).powi(2) + (s_se / s).powi(2)).sqrt();
+                let kdx = K / n as f64;
                 fits.push(LadderFit {
                     method: m,
                     n,
                     c: LADDER_U * dt * n as f64,
                     c_index: ci,
                     gamma_eta0: base.gamma,
+                    gamma_eta0_se: base.gamma_se,
                     slope_over_theory: s,
+                    slope_se: s_se,
+                    discrete_k2_over_k2: ((kdx / 2.0).sin() / (kdx / 2.0)).powi(2),
                     eta_equivalent: eta_star,
-                    rm_equivalent: LADDER_U / eta_star,
+                    rm_equivalent: rm,
+                    rm_equivalent_se: (rm * rel).abs(),
+                    rm_equivalent_bound: (!base.significant())
+                        .then(|| LADDER_U * s * 0.5 * K * K / (base.gamma.abs() + 2.0 * base.gamma_se)),
                     grid_rm_equivalent: LADDER_U / (n as f64 * eta_star),
                     rungs,
                 });
@@ -600,46 +734,51 @@ fn table(w: &Waves, sizes: &Sizes) -> (Vec<TableRow>, Vec<f64>) {
 fn headline(w: &Waves, sizes: &Sizes, rows: &[TableRow], ppm_u_ratio: &[f64]) -> Headline {
     let at = |m: Method, n: usize, u: f64, c: f64| {
         let dt = sizes.sweep_dt(n, u, c);
-        w.find(m, n, u, dt, 0.0).map(|f| (u * dt * n as f64, f.grid_rm_per_cell()))
+        w.find(m, n, u, dt, 0.0).map(|f| (u * dt * n as f64, f))
     };
     let (n_fine, n_coarse, u) = (*sizes.meshes.last().expect("meshes"), sizes.meshes[0], sizes.flows[0]);
     let (c_small, c_big) = (sizes.courants[0], *sizes.courants.last().expect("courants"));
-    let rm_of = |m, n, u, c| at(m, n, u, c).map_or(f64::NAN, |p| p.1);
     let c_of = |n, u, c| at(Method::Lumped, n, u, c).map_or(f64::NAN, |p| p.0);
-    let at_c = |m, c| AtC { c: c_of(n_fine, u, c), grid_rm: rm_of(m, n_fine, u, c) };
+    let at_c = |m, n, u, c| AtC::of(c_of(n, u, c), at(m, n, u, c).map(|p| p.1));
     let slope = |m, n| {
-        let pts: Vec<(f64, f64)> =
-            sizes.courants.iter().filter_map(|&c| at(m, n, u, c)).filter(|p| p.1 > 0.0).map(|p| (p.0.ln(), p.1.ln())).collect();
-        fit::line(&pts).map_or(f64::NAN, |l| l.slope)
+        let pts: Vec<(f64, f64)> = sizes
+            .courants
+            .iter()
+            .filter_map(|&c| at(m, n, u, c))
+            .filter(|p| p.1.significant())
+            .map(|p| (p.0.ln(), p.1.grid_rm_per_cell().ln()))
+            .collect();
+        fit::line(&pts).map_or(Est::NAN, |l| Est::new(l.slope, l.slope_se))
     };
     let sweep = |m| {
         let dt = sizes.fixed_dt(n_fine);
         let last = *sizes.sweep.last().expect("sweep");
         match (w.find(m, n_fine, 0.0, dt, 0.0), w.find(m, n_fine, 2.0, dt, 0.0), w.find(m, n_fine, last, dt, 0.0)) {
-            (Some(a), Some(b), Some(c)) => [a.eta_num, b.eta_num, c.eta_num],
-            _ => [f64::NAN; 3],
+            (Some(a), Some(b), Some(c)) => [a.eta_num_est(), b.eta_num_est(), c.eta_num_est()],
+            _ => [Est::NAN; 3],
         }
     };
     let ratio = |f: &dyn Fn(&TableRow) -> f64| span(&rows.iter().map(f).filter(|x| x.is_finite()).collect::<Vec<_>>());
-    let cross = sizes.courants.iter().find(|&&c| rm_of(Method::Ppm, n_fine, u, c) > rm_of(Method::Lumped, n_fine, u, c));
+    let both = |r: &TableRow| if r.exact.significant() && r.lumped.significant() { r.exact_over_lumped() } else { f64::NAN };
+    let cross = sizes.courants.iter().find(|&&c| at_c(Method::Ppm, n_fine, u, c).at_least() > at_c(Method::Lumped, n_fine, u, c).grid_rm);
     Headline {
         n_fine,
         n_coarse,
         u,
-        lumped_c_small: at_c(Method::Lumped, c_small),
-        lumped_c_big: at_c(Method::Lumped, c_big),
-        ppm_c_small: at_c(Method::Ppm, c_small),
-        ppm_c_big: at_c(Method::Ppm, c_big),
-        lumped_u2_c_small: rm_of(Method::Lumped, n_fine, sizes.flows[1], c_small),
-        ppm_u2_c_small: rm_of(Method::Ppm, n_fine, sizes.flows[1], c_small),
-        lumped_coarse_c_small: rm_of(Method::Lumped, n_coarse, u, c_small),
+        lumped_c_small: at_c(Method::Lumped, n_fine, u, c_small),
+        lumped_c_big: at_c(Method::Lumped, n_fine, u, c_big),
+        ppm_c_small: at_c(Method::Ppm, n_fine, u, c_small),
+        ppm_c_big: at_c(Method::Ppm, n_fine, u, c_big),
+        lumped_u2_c_small: at_c(Method::Lumped, n_fine, sizes.flows[1], c_small),
+        ppm_u2_c_small: at_c(Method::Ppm, n_fine, sizes.flows[1], c_small),
+        lumped_coarse_c_small: at_c(Method::Lumped, n_coarse, u, c_small),
         ppm_exceeds_lumped_from_c: cross.map_or(f64::NAN, |&c| c_of(n_fine, u, c)),
         slope_lumped_fine: slope(Method::Lumped, n_fine),
         slope_exact_fine: slope(Method::Exact, n_fine),
         slope_ppm_fine: slope(Method::Ppm, n_fine),
         slope_lumped_coarse: slope(Method::Lumped, n_coarse),
         slope_ppm_coarse: slope(Method::Ppm, n_coarse),
-        exact_over_lumped_range: ratio(&|r| r.exact_over_lumped()),
+        exact_over_lumped_range: ratio(&both),
         ppm_u_ratio_range: span(ppm_u_ratio),
         sweep_lumped: sweep(Method::Lumped),
         sweep_exact: sweep(Method::Exact),
@@ -678,6 +817,9 @@ fn rt_findings(runs: Vec<RtRun>, sizes: &Sizes) -> RtFindings {
         lumped: rts.gamma(Method::Lumped, ROW4, 30, c, 0.0),
         series: rts.gamma(Method::Series, ROW4, 30, c, 0.0),
         exact: rts.gamma(Method::Exact, ROW4, 30, c, 0.0),
+        lumped_se: rts.gamma_se(Method::Lumped, ROW4, 30, c, 0.0),
+        series_se: rts.gamma_se(Method::Series, ROW4, 30, c, 0.0),
+        exact_se: rts.gamma_se(Method::Exact, ROW4, 30, c, 0.0),
     };
     let cost = |m: Method, c: f64| rts.find(m, ROW4, 30, c, 0.0).map_or(f64::NAN, |f| f.time_per_step);
     let c4 = sizes.row4_exact[0];

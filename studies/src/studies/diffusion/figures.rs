@@ -1,10 +1,12 @@
 //! The diffusion figures: grid Rm against C per mesh, c_B against C, eta_num against U, the
-//! resistive ladder, the RT doubling grid Rm and the RT growth rates against C.
+//! resistive ladder, the RT doubling grid Rm and the RT growth rates against C. A value below
+//! twice its standard error is not drawn as a point: its two-sigma bound is, as a marker of
+//! its own legend entry (a triangle up for a lower bound, down for an upper one); runs that stopped are marked in the strip above the plot.
 
 use super::analysis::Findings;
 use super::plan::{Method, ATWOOD, K, LADDER_U, METHODS, PAPER_ROW4, ROW3, ROW4};
 use crate::study::Figure;
-use flipmhd::output::figures::{Axis, Dash, LinePlot, Series};
+use flipmhd::output::figures::{Axis, Dash, LinePlot, Marker, Series};
 use flipmhd::scene::generators::rt_growth_rate;
 
 /// The C range of the C-sweep figures.
@@ -30,12 +32,10 @@ fn grid_rm(f: &Findings, n: usize) -> Figure {
     let mut series = Columns::new();
     for m in METHODS {
         for (ui, &u) in f.plan.flows.iter().enumerate() {
-            let pts: Vec<(f64, f64)> = g
-                .points
-                .iter()
-                .filter(|p| p.method == m && p.u == u)
-                .map(|p| (p.c, if p.gamma > 2.0 * p.gamma_se { p.grid_rm } else { f64::NAN }))
-                .collect();
+            let mine = || g.points.iter().filter(|p| p.method == m && p.u == u);
+            let pts: Vec<(f64, f64)> = mine().map(|p| (p.c, if p.gamma > 2.0 * p.gamma_se { p.grid_rm } else { f64::NAN })).collect();
+            let bounds: Vec<(f64, f64)> =
+                mine().filter(|p| p.gamma <= 2.0 * p.gamma_se).map(|p| (p.c, p.grid_rm_two_sigma_bound)).collect();
             // Series and exact lie on the lumped curve: markers only, so the lumped line shows.
             let style = match (m, ui) {
                 (Method::Series | Method::Exact, _) => Dash::None,
@@ -46,6 +46,13 @@ fn grid_rm(f: &Findings, n: usize) -> Figure {
                 Method::Series => format!("FLIP series, 2 terms, U = {u}"),
                 _ => format!("{} U = {u}", m.name()),
             };
+            if !bounds.is_empty() {
+                let marker = if ui == 0 { Marker::Triangle } else { Marker::OpenDiamond };
+                series.push((
+                    format!("{}_u{u}_lower_bound", m.key()),
+                    Series::points(format!("{label}: lower bound (damping < 2 se)"), bounds).marker(marker).color(m.color()),
+                ));
+            }
             series.push((format!("{}_u{u}", m.key()), Series::new(label, pts).dash(style).color(m.color())));
         }
     }
@@ -60,8 +67,8 @@ fn grid_rm(f: &Findings, n: usize) -> Figure {
     ));
     let plot = LinePlot::new(
         format!("Alfven wave, {n} cells/wavelength: grid Rm = U dx / eta_num"),
-        Axis::log("C = U dt / dx").range(lo, hi),
-        Axis::log("grid magnetic Reynolds number (wave damping; dimensionless)"),
+        Axis::log("C = U dt / dx (dimensionless)").range(lo, hi),
+        Axis::log("grid Rm = U dx / eta_num (dimensionless)"),
     );
     figure(format!("grid_rm_vs_c_n{n}"), plot, series)
 }
@@ -72,12 +79,13 @@ fn double_interpolation(f: &Findings) -> Figure {
     for (k, c) in f.wave.double_interpolation.curves.iter().enumerate() {
         let style = if c.method == Method::Lumped { Dash::Solid } else { Dash::Dashed };
         let name = format!("{} n{} U{}", if c.method == Method::Lumped { "FLIP lumped" } else { "FLIP series" }, c.n, c.u);
-        series.push((format!("{}_n{}_u{}", c.method.key(), c.n, c.u), Series::new(name, c.points.clone()).dash(style).color(k)));
+        let pts = c.points.iter().map(|p| (p.c, p.c_b)).collect();
+        series.push((format!("{}_n{}_u{}", c.method.key(), c.n, c.u), Series::new(name, pts).dash(style).color(k)));
     }
     series.push(("paper".into(), Series::reference("paper, Eq. 28: 1/16", vec![(C_RANGE.0, 1.0 / 16.0), (C_RANGE.1, 1.0 / 16.0)])));
     let plot = LinePlot::new(
         "Smoothing of each step's change of M: 1 - W_B = c_B (k dx)^2",
-        Axis::log("C = U dt / dx").range(C_RANGE.0, C_RANGE.1),
+        Axis::log("C = U dt / dx (dimensionless)").range(C_RANGE.0, C_RANGE.1),
         Axis::log("c_B = (1 - (c_inverse / c_exact)^2) / (k dx)^2 (dimensionless)"),
     );
     figure("double_interpolation", plot, series)
@@ -85,22 +93,25 @@ fn double_interpolation(f: &Findings) -> Figure {
 
 /// eta_num against U at the fixed step dt = dx / 8.
 fn eta_num_vs_flow(f: &Findings) -> Figure {
-    let series: Columns = f
-        .wave
-        .sweep
-        .iter()
-        .map(|s| {
-            let style = if s.n == f.plan.meshes[0] { Dash::Dashed } else { Dash::Solid };
-            let pts = s.runs.iter().map(|r| (r.wave.u, r.eta_num)).collect();
-            (
-                format!("{}_n{}", s.method.key(), s.n),
-                Series::new(format!("{} {} cells", s.method.name(), s.n), pts).dash(style).color(s.method.color()),
-            )
-        })
-        .collect();
+    let mut series = Columns::new();
+    for sw in &f.wave.sweep {
+        let style = if sw.n == f.plan.meshes[0] { Dash::Dashed } else { Dash::Solid };
+        let label = format!("{} {} cells", sw.method.name(), sw.n);
+        let sig = |r: &&super::analysis::WaveRun| r.eta_num_est().significant();
+        let pts = sw.runs.iter().map(|r| (r.wave.u, if sig(&r) { r.eta_num } else { f64::NAN })).collect();
+        let bounds: Vec<(f64, f64)> =
+            sw.runs.iter().filter(|r| !sig(r)).map(|r| (r.wave.u, r.eta_num.abs() + 2.0 * r.eta_num_se)).collect();
+        if !bounds.is_empty() {
+            series.push((
+                format!("{}_n{}_upper_bound", sw.method.key(), sw.n),
+                Series::points(format!("{label}: upper bound (< 2 se)"), bounds).marker(Marker::InvertedTriangle).color(sw.method.color()),
+            ));
+        }
+        series.push((format!("{}_n{}", sw.method.key(), sw.n), Series::new(label, pts).dash(style).color(sw.method.color())));
+    }
     let plot = LinePlot::new(
         "Alfven wave at fixed dt = dx/8: eta_num = 2 gamma / k^2 against U",
-        Axis::linear("U (units of the Alfven speed); C = U / 8"),
+        Axis::linear("U (units of the Alfven speed A = 1; C = U / 8)"),
         Axis::log("eta_num (code units)"),
     );
     figure("eta_num_vs_flow", plot, series)
@@ -121,18 +132,32 @@ fn resistive_ladder(f: &Findings) -> Figure {
                 .dash(if first { Dash::Solid } else { Dash::None })
                 .color(l.method.color()),
         ));
+        // The eta = 0 level, or its upper bound where the damping is below twice its error.
+        let significant = l.rm_equivalent_bound.is_none();
+        let level = if significant { l.gamma_eta0 } else { l.gamma_eta0.abs() + 2.0 * l.gamma_eta0_se };
+        let what = if significant { "eta = 0".to_string() } else { "eta = 0: upper bound (< 2 se)".to_string() };
         series.push((
             format!("{column}_eta0"),
-            Series::reference(format!("{} C = {:.2}, eta = 0", l.method.name(), l.c), vec![(10.0, l.gamma_eta0), (1e8, l.gamma_eta0)])
-                .dash(if first { Dash::Solid } else { Dash::Dashed })
+            Series::reference(format!("{} C = {:.2}, {what}", l.method.name(), l.c), vec![(10.0, level), (1e8, level)])
+                .dash(if first && significant { Dash::Solid } else { Dash::Dashed })
                 .color(l.method.color()),
         ));
     }
     let theory_at = |rm: f64| 0.5 * (LADDER_U / rm) * K * K;
     series.push(("theory".into(), Series::reference("theory eta k^2 / 2", vec![(10.0, theory_at(10.0)), (1e8, theory_at(1e8))])));
+    let kdx = K / n as f64;
+    let discrete = ((kdx / 2.0).sin() / (kdx / 2.0)).powi(2);
+    series.push((
+        "discrete_theory".into(),
+        Series::reference(
+            format!("discrete theory eta k'^2 / 2 (k'^2 / k^2 = {discrete:.4})"),
+            vec![(10.0, discrete * theory_at(10.0)), (1e8, discrete * theory_at(1e8))],
+        )
+        .dash(Dash::Dashed),
+    ));
     let plot = LinePlot::new(
         format!("Resistive ladder, U = {LADDER_U}, {n} cells: damping against Rm"),
-        Axis::log("physical Rm = U lambda / eta (levels: the eta = 0 runs)").range(10.0, 1e8),
+        Axis::log("physical Rm = U lambda / eta (dimensionless; levels: the eta = 0 runs)").range(10.0, 1e8),
         Axis::log("damping rate gamma (1 / code time unit)"),
     );
     figure("resistive_ladder", plot, series)
@@ -182,8 +207,8 @@ fn rt_grid_rm(f: &Findings) -> Figure {
     ));
     let plot = LinePlot::new(
         "RT (kA)^2/kg = 0.60: grid Rm = A dy / eta",
-        Axis::log("C = A dt / dy (A^2 = B^2 / rho_mean)").range(C_RANGE.0, C_RANGE.1),
-        Axis::log("grid magnetic Reynolds number (dimensionless)"),
+        Axis::log("C = A dt / dy (A^2 = B^2 / rho_mean; dimensionless)").range(C_RANGE.0, C_RANGE.1),
+        Axis::log("grid Rm = A dy / eta (dimensionless)"),
     );
     figure("rt_grid_rm_vs_c", plot, series)
 }
@@ -202,7 +227,15 @@ fn rt_growth(f: &Findings) -> Figure {
     let mut series = Columns::new();
     for (field, style) in [(ROW3, Dash::Solid), (ROW4, Dash::Dashed)] {
         for m in METHODS {
-            let pts: Vec<(f64, f64)> = growth_points(f, m, field).into_iter().map(|p| (p.0, p.1)).filter(|p| p.1 < ATWOOD.sqrt()).collect();
+            let all = growth_points(f, m, field);
+            let pts: Vec<(f64, f64)> = all.iter().map(|p| (p.0, p.1)).filter(|p| p.1 < ATWOOD.sqrt()).collect();
+            let unstable: Vec<f64> = all.iter().filter(|p| p.2.unstable()).map(|p| p.2.rt.c).collect();
+            if !unstable.is_empty() {
+                series.push((
+                    format!("{}_f{field}_unstable", m.key()),
+                    Series::stopped(format!("{} (kA)^2/kg = {field}: stopped or grid-scale growth", m.name()), unstable).color(m.color()),
+                ));
+            }
             if !pts.is_empty() {
                 series.push((
                     format!("{}_f{field}", m.key()),
@@ -219,7 +252,7 @@ fn rt_growth(f: &Findings) -> Figure {
     ));
     let plot = LinePlot::new(
         "RT 30 x 15: growth rate of rows 3 (solid) and 4 (dashed)",
-        Axis::log("C = A dt / dy").range(C_RANGE.0, C_RANGE.1),
+        Axis::log("C = A dt / dy (dimensionless)").range(C_RANGE.0, C_RANGE.1),
         Axis::linear("growth rate gamma / sqrt(kg) (dimensionless)").range(0.0, 0.5),
     );
     figure("rt_growth_vs_c", plot, series)

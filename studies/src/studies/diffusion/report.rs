@@ -1,12 +1,12 @@
 //! The diffusion study's REPORT.md section, claims and data tables.
 
-use super::analysis::{Findings, RtRm, WaveRun};
+use super::analysis::{AtC, Est, Findings, RtRm, WaveRun};
 use super::figures::growth_points;
 use super::plan::{
     Method, ALFVEN, AMPLITUDE, ATWOOD, K, LADDER_U, LINEAR_LIMIT, METHODS, PAPER_ROW3, PAPER_ROW4, RESISTIVE_LIMIT, ROW3, ROW4,
     RT_AMPLITUDE, RT_T0, RT_T1,
 };
-use crate::study::format::fixed;
+use crate::study::format::{fixed, measured};
 use crate::study::{Agreement, Claim, Section, Table};
 use flipmhd::scene::generators::rt_growth_rate;
 
@@ -27,6 +27,41 @@ pub fn g3(x: f64) -> String {
     }
 }
 
+/// x > 0 rounded down to two significant digits: the text of a lower bound.
+fn down2(x: f64) -> String {
+    if !(x > 0.0) || !x.is_finite() {
+        return "n/a".into();
+    }
+    let e = x.log10().floor() as i32 - 1;
+    let v = (x / 10f64.powi(e) * (1.0 + 1e-12)).floor() * 10f64.powi(e);
+    g3(v)
+}
+
+/// A value with its standard error, or the bound "< ..." where it is below twice its error.
+fn est(e: Est) -> String {
+    measured(e.value, e.se)
+}
+
+/// A grid Rm with its error, or its two-sigma lower bound where the damping is not
+/// significant.
+fn rm_at(a: &AtC) -> String {
+    match a.bound {
+        Some(b) => format!("> {}", down2(b)),
+        None => measured(a.grid_rm, a.grid_rm_se),
+    }
+}
+
+/// The grid Rm = A dy / eta of a crossing eta, with the grid Rm of the scan runs bracketing it.
+fn bracketed(grid_rm_eta: f64, eta: f64, bracket: [f64; 2]) -> String {
+    if !eta.is_finite() {
+        return "n/a".into();
+    }
+    let scale = grid_rm_eta * eta;
+    let lo = if bracket[1] > 0.0 { g3(scale / bracket[1]) } else { "inf".into() };
+    let hi = if bracket[0] > 0.0 { g3(scale / bracket[0]) } else { "inf".into() };
+    format!("{} [{lo}, {hi}]", g3(grid_rm_eta))
+}
+
 /// The k' theory of row 3 on 30 x 15.
 fn theory_row3() -> f64 {
     rt_growth_rate(ATWOOD, ROW3, Some(15))
@@ -38,12 +73,12 @@ pub fn report(f: &Findings) -> Section {
     Section { markdown, claims: claims(f), tables: tables(f) }
 }
 
-/// A grid Rm, or its two-sigma lower bound where the damping is not significant.
+/// A grid Rm with its error, or its two-sigma lower bound where the damping is not significant.
 fn rm_cell(r: &WaveRun) -> String {
     if r.significant() {
-        g3(r.grid_rm_per_cell())
+        est(r.grid_rm_est())
     } else {
-        format!("> {}", g3(r.grid_rm_bound_per_cell()))
+        format!("> {}", down2(r.grid_rm_bound_per_cell()))
     }
 }
 
@@ -58,7 +93,7 @@ fn grid_rm_table(f: &Findings) -> String {
             rm_cell(&r.series),
             rm_cell(&r.exact),
             rm_cell(&r.ppm),
-            format!("{:.2}", r.exact_over_lumped()),
+            if r.exact.significant() && r.lumped.significant() { format!("{:.2}", r.exact_over_lumped()) } else { "-".into() },
             format!("{:.1}", r.cost_over_lumped(&r.exact)),
         ]);
     }
@@ -82,7 +117,8 @@ fn wave_intro(f: &Findings) -> String {
          run's `cells_moved` at its end is in `wave_runs.csv`); before, at the integer flow speeds every snapshot fell on a whole \
          number of cells, where FLIP's particles sit at their starting offsets. At C = 1 every step moves one cell, for both \
          methods, and PPM's remap is an exact shift: its values there are named as such. Where the damping is within \
-         two standard errors of zero the table gives the two-sigma lower bound and the figures leave the point out.\n\n",
+         two standard errors of zero the tables give the two-sigma bound (a grid Rm \"> ...\", an eta_num \"< ...\") and the \
+         figures draw that bound as a marker of its own legend entry instead of a point.\n\n",
         runs = f.runs,
         wall = f.wall_s,
         meshes = p.meshes,
@@ -103,51 +139,56 @@ fn wave_grid_rm(f: &Findings) -> String {
         "{figures}{table}\n\
          FLIP's damping is the same with the lumped, series and exact inverses (exact/lumped grid Rm {el_lo:.2} to \
          {el_hi:.2}): the factor of ten asked of the exact inverse is not there. The damping grows with dt and does \
-         not depend on U: grid Rm falls with C (log-log slope {slope_l:+.2} at {n_hi} cells, U = {u0}; Eq. 29 has +1) and at the \
+         not depend on U: grid Rm falls with C (log-log slope {slope_l} at {n_hi} cells, U = {u0}; Eq. 29 has +1) and at the \
          same C is (U2/U1)^2 larger for the faster flow ({rm_l_u4} at U = {u1} against {rm_l} at U = {u0}, C = {c_s:.2}). It is \
          absent from PPM at U = 0 (same Lagrangean phase, no remap), so it comes from FLIP's particle-grid round trip, and \
          since it does not depend on the magnetic inverse, from the velocity transfer: it is consistent with the particles \
          receiving a smoothed velocity change while the grid's Faraday step used the unsmoothed one, which damps at a rate of \
          order (1 - W_u) (kA)^2 dt. PPM's grid Rm depends on C and the mesh, and at a given C on U only weakly (U = {u1} over \
          U = {u0}: {ppm_u_lo:.2} to {ppm_u_hi:.2} below C = 1), since its remap error per step depends on C and k dx; at C = 1 the \
-         remap shifts by exactly one cell and the damping vanishes. At C = {c_s:.2} ({n_hi} cells, U = {u0}) PPM's grid Rm is \
+         remap shifts by exactly one cell and the damping vanishes (a bound, not a measurement). At C = {c_s:.2} ({n_hi} cells, U = {u0}) PPM's grid Rm is \
          {pl} against FLIP's {rm_l}; at C = {c_b:.2}, {pb} against {lb}; PPM's exceeds FLIP's from {cross} up.\n\n",
         figures = f.wave.grid_rm.iter().map(|g| format!("![grid Rm, {0} cells](grid_rm_vs_c_n{0}.png)\n\n", g.n)).collect::<String>(),
         table = grid_rm_table(f),
         el_lo = h.exact_over_lumped_range.0,
         el_hi = h.exact_over_lumped_range.1,
-        slope_l = h.slope_lumped_fine,
-        rm_l_u4 = g3(h.lumped_u2_c_small),
-        rm_l = g3(h.lumped_c_small.grid_rm),
+        slope_l = est(h.slope_lumped_fine),
+        rm_l_u4 = rm_at(&h.lumped_u2_c_small),
+        rm_l = rm_at(&h.lumped_c_small),
         c_s = h.lumped_c_small.c,
         ppm_u_lo = h.ppm_u_ratio_range.0,
         ppm_u_hi = h.ppm_u_ratio_range.1,
-        pl = g3(h.ppm_c_small.grid_rm),
+        pl = rm_at(&h.ppm_c_small),
         c_b = h.lumped_c_big.c,
-        pb = g3(h.ppm_c_big.grid_rm),
-        lb = g3(h.lumped_c_big.grid_rm),
+        pb = rm_at(&h.ppm_c_big),
+        lb = rm_at(&h.lumped_c_big),
     )
 }
 
 fn ladder_table(f: &Findings) -> String {
-    let mut t = Table::new(["method", "cells / wavelength", "C", "slope / theory", "gamma(0)", "Rm*", "grid Rm*"]);
+    let header = ["method", "cells / wavelength", "C", "slope / theory", "slope / discrete theory", "gamma(0)", "Rm*", "grid Rm*"];
+    let mut t = Table::new(header);
     for l in &f.wave.ladder {
-        let sig = l.rm_equivalent > 0.0;
+        let (rm, grid) = match l.rm_equivalent_bound {
+            Some(b) => (format!("> {}", down2(b)), format!("> {}", down2(b / l.n as f64))),
+            None => (measured(l.rm_equivalent, l.rm_equivalent_se), measured(l.grid_rm_equivalent, l.rm_equivalent_se / l.n as f64)),
+        };
         t = t.row([
             l.method.name().to_string(),
             l.n.to_string(),
             format!("{:.2}", l.c),
-            format!("{:.3}", l.slope_over_theory),
-            g3(l.gamma_eta0),
-            if sig { g3(l.rm_equivalent) } else { "none (no damping)".into() },
-            if sig { g3(l.grid_rm_equivalent) } else { "-".into() },
+            measured(l.slope_over_theory, l.slope_se),
+            measured(l.slope_over_theory / l.discrete_k2_over_k2, l.slope_se / l.discrete_k2_over_k2),
+            measured(l.gamma_eta0, l.gamma_eta0_se),
+            rm,
+            grid,
         ]);
     }
     t.markdown()
 }
 
 fn c_b_series_text(f: &Findings) -> String {
-    f.wave.double_interpolation.series_by_mesh.iter().map(|(n, v)| format!("{v:.4} ({n} cells)")).collect::<Vec<_>>().join(", ")
+    f.wave.double_interpolation.series_by_mesh.iter().map(|(n, v)| format!("{} ({n} cells)", est(*v))).collect::<Vec<_>>().join(", ")
 }
 
 fn wave_rest(f: &Findings) -> String {
@@ -167,13 +208,14 @@ fn wave_rest(f: &Findings) -> String {
          ![resistive ladder](resistive_ladder.png)\n\n\
          The resistive ladder (U = {LADDER_U}, physical Rm = U lambda / eta = {ladder_rm:?}; skipped where the explicit resistive \
          number eta dt / dx^2 would exceed {RESISTIVE_LIMIT}: {skipped}): the damping added by a physical eta follows eta k^2 \
-         / 2 (slope / theory below; slightly below 1 on the coarse mesh, where the discrete k'^2 < k^2), and adds to the \
+         / 2 (slope / theory below, and against the discrete theory eta k'^2 / 2 of the resistive step, k'^2 = (2/dx)^2 \
+         sin^2(k dx / 2) for a mode uniform in y), and adds to the \
          numerical damping. Rm* is the physical Rm whose resistive damping equals the eta = 0 run's, eta* = gamma(0) / (slope k^2 \
          / 2), in the figure where a method's eta = 0 level meets the theory line:\n\n{ladder}\n\
          ![double interpolation](double_interpolation.png)\n\n\
          What the lumped inverse does, it does to the wave speed. At equal U and dt the lumped-inverse wave is slower than the \
          exact-inverse one by the square root of the smoothing symbol of the change of M, W_B = 1 - c_B (k dx)^2: c_B = \
-         {cb:.3} ({cb_lo:.3} to {cb_hi:.3} over every C, U and both meshes), against the paper's 1/16 (Eq. 28); the \
+         {cb} ({cb_lo:.3} to {cb_hi:.3} over every C, U and mesh; each run's error at most {cb_se:.3}), against the paper's 1/16 (Eq. 28); the \
          series inverse with 2 terms leaves c_B = {cb_series} (its residual falls faster than (k dx)^2). Read as the paper reads it, a diffusivity \
          c_B dx^2 / dt, Eq. 29 would give grid Rm = C / c_B = {cb_inv:.1} C (the dashed line in the grid-Rm figures). But the \
          smoothing acts on each step's change, so over a time T it adds up to a fixed relative change of the rate, independent \
@@ -181,16 +223,17 @@ fn wave_rest(f: &Findings) -> String {
          none.\n\n\
          Cost per step of these small wave runs (128 cells or fewer, so noisy): exact / lumped {ce_lo:.1} to \
          {ce_hi:.1}, series / lumped {cs_lo:.1} to {cs_hi:.1}.\n\n",
-        sw_l0 = g3(h.sweep_lumped[0]),
-        sw_l2 = g3(h.sweep_lumped[1]),
-        sw_l8 = g3(h.sweep_lumped[2]),
-        sw_p0 = g3(h.sweep_ppm[0]),
-        sw_p2 = g3(h.sweep_ppm[1]),
-        sw_p8 = g3(h.sweep_ppm[2]),
+        sw_l0 = est(h.sweep_lumped[0]),
+        sw_l2 = est(h.sweep_lumped[1]),
+        sw_l8 = est(h.sweep_lumped[2]),
+        sw_p0 = est(h.sweep_ppm[0]),
+        sw_p2 = est(h.sweep_ppm[1]),
+        sw_p8 = est(h.sweep_ppm[2]),
         n_hi = h.n_fine,
         ladder_rm = f.plan.ladder_rm,
         ladder = ladder_table(f),
-        cb = d.lumped_mean,
+        cb = measured(d.lumped_mean, d.lumped_mean_se),
+        cb_se = d.lumped_largest_se,
         cb_lo = d.lumped_range.0,
         cb_hi = d.lumped_range.1,
         cb_series = c_b_series_text(f),
@@ -228,19 +271,23 @@ fn rt_table(f: &Findings) -> String {
             t.row([
                 format!("{} x {}", j.nx, j.ny),
                 format!("{}", j.c),
-                fixed(j.lumped_gamma_eta0, 3),
+                measured(j.lumped_gamma_eta0, j.lumped_gamma_eta0_se),
                 g3(j.eta_double),
                 g3(j.rm_double),
-                g3(j.grid_rm_double),
-                fixed(j.exact_gamma_eta0, 3),
+                bracketed(j.grid_rm_double, j.eta_double, j.eta_double_bracket),
+                measured(j.exact_gamma_eta0, j.exact_gamma_eta0_se),
                 g3(j.eta_equivalent_exact),
                 g3(j.rm_equivalent_exact),
-                g3(j.grid_rm_equivalent_exact),
-                fixed(j.ppm_gamma_eta0, 3),
+                bracketed(j.grid_rm_equivalent_exact, j.eta_equivalent_exact, j.eta_equivalent_bracket),
+                measured(j.ppm_gamma_eta0, j.ppm_gamma_eta0_se),
                 g3(j.ppm_eta_double),
-                g3(j.ppm_grid_rm_double),
+                bracketed(j.ppm_grid_rm_double, j.ppm_eta_double, j.ppm_eta_double_bracket),
                 format!("{}{}", if b { "<= " } else { "" }, g3(j.exact_eta_double)),
-                format!("{}{}", if b { ">= " } else { "" }, g3(j.exact_grid_rm_double)),
+                if b {
+                    format!(">= {}", g3(j.exact_grid_rm_double))
+                } else {
+                    bracketed(j.exact_grid_rm_double, j.exact_eta_double, j.exact_eta_double_bracket)
+                },
                 format!("{:.1}", j.eq29_16c),
             ])
         })
@@ -270,7 +317,7 @@ fn equivalent_text(f: &Findings) -> String {
         f.rt.grid_rm
             .iter()
             .filter(|j| j.grid_rm_equivalent_exact.is_finite())
-            .map(|j| format!("{:.1} at C = {}", j.grid_rm_equivalent_exact, j.c))
+            .map(|j| format!("{} at C = {}", bracketed(j.grid_rm_equivalent_exact, j.eta_equivalent_exact, j.eta_equivalent_bracket), j.c))
             .collect::<Vec<_>>()
             .join(", ");
     if t.is_empty() {
@@ -353,6 +400,9 @@ fn rt_section(f: &Findings) -> String {
          dy / A, 0.2 dy^2 / eta): where the resistive limit is shorter, the run's actual C is in `rt_runs.csv` (the lumped rate \
          does not depend on it).\n\n\
          ![RT grid Rm](rt_grid_rm_vs_c.png)\n\n{table}\n\
+         Rates carry the standard error of their fit; each grid Rm from a crossing is followed by the grid Rm of the two scan \
+         runs that bracket it, [low, high]: the crossing is interpolated between them, so the bracket, not the fit error, is its \
+         uncertainty.\n\n\
          The lumped rate at eta = 0 is {g_lo:.3} to {g_hi:.3} over C on 30 x 15 ({lot:.1}x the k' theory {th3:.3}, \
          {lop:.1}x the paper's 0.098), and the doubling grid Rm is {gd_lo:.2} to {gd_hi:.2}: neither follows 16 C, which grows \
          tenfold over this range. The more direct measure of the lumped inverse's resistivity, the eta at which FLIP with the \
@@ -381,7 +431,7 @@ fn row4_table(f: &Findings) -> String {
         None => "-".to_string(),
         Some(r) if r.stopped.is_some() => "stopped (unstable)".to_string(),
         Some(r) if r.gamma > ATWOOD.sqrt() => format!("unstable ({:.2})", r.gamma),
-        Some(r) => fixed(r.gamma, 3),
+        Some(r) => measured(r.gamma, r.gamma_se),
     };
     cs.into_iter()
         .fold(Table::new(["C = A dt/dy", "lumped", "series (2 terms)", "exact"]), |t, c| {
@@ -399,9 +449,9 @@ fn row4_section(f: &Findings) -> String {
          4050 particles): series / lumped {cost_s:.1}, exact / lumped {cost_e:.1}.\n\n",
         table = row4_table(f),
         c4 = r.row4.c,
-        r4l = fixed(r.row4.lumped, 3),
-        r4s = fixed(r.row4.series, 3),
-        r4e = fixed(r.row4.exact, 3),
+        r4l = measured(r.row4.lumped, r.row4.lumped_se),
+        r4s = measured(r.row4.series, r.row4.series_se),
+        r4e = measured(r.row4.exact, r.row4.exact_se),
         r4_lo = r.row4_lumped_range.0,
         r4_hi = r.row4_lumped_range.1,
         cs = f.plan.row4_lumped,
@@ -454,23 +504,28 @@ fn claims(f: &Findings) -> Vec<Claim> {
             statement: "Eq. 29: with the lumped inverse the achievable grid magnetic Reynolds number is 16 C".into(),
             paper: "16 C".into(),
             flip: format!(
-                "wave damping, {n_hi} cells, U = {u0}: grid Rm {} at C = {:.2}, {} at C = {:.2} (log-log slope {:+.2}); same for the exact inverse. Eq. 29 with the measured double-interpolation coefficient: C / {:.3} = {:.1} C",
-                g3(h.lumped_c_small.grid_rm),
+                "wave damping, {n_hi} cells, U = {u0}: grid Rm {} at C = {:.2}, {} at C = {:.2} (log-log slope {}); same for the exact inverse. Eq. 29 with the measured double-interpolation coefficient: C / {:.3} = {:.1} C",
+                rm_at(&h.lumped_c_small),
                 h.lumped_c_small.c,
-                g3(h.lumped_c_big.grid_rm),
+                rm_at(&h.lumped_c_big),
                 h.lumped_c_big.c,
-                h.slope_lumped_fine,
+                est(h.slope_lumped_fine),
                 d.lumped_mean,
                 1.0 / d.lumped_mean
             ),
-            ppm: format!("grid Rm {} at C = {:.2}, {} at C = {:.2}", g3(h.ppm_c_small.grid_rm), h.ppm_c_small.c, g3(h.ppm_c_big.grid_rm), h.ppm_c_big.c),
+            ppm: format!("grid Rm {} at C = {:.2}, {} at C = {:.2} (exact shift)", rm_at(&h.ppm_c_small), h.ppm_c_small.c, rm_at(&h.ppm_c_big), h.ppm_c_big.c),
             agree: Agreement::No,
             note: "The double interpolation smooths each step's change of M (1 - W_B = c_B (k dx)^2, c_B about 4x the paper's 1/16), but a smoothed change is a slower wave, not a damped one: FLIP's measured damping is the same with every inverse, falls as dt falls (grid Rm grows as 1/C, not as C) and comes from the velocity transfer.".into(),
         },
         Claim {
             statement: "Eq. 28: the double interpolation diffuses the change of magnetization with coefficient dx^2/16 (per step)".into(),
             paper: "c_B = 1/16 = 0.0625".into(),
-            flip: format!("lumped c_B = {:.3} ({:.3} to {:.3} over C, U and both meshes); series (2 terms) {cb_series}", d.lumped_mean, d.lumped_range.0, d.lumped_range.1),
+            flip: format!(
+                "lumped c_B = {} ({:.3} to {:.3} over C, U and mesh); series (2 terms) {cb_series}",
+                measured(d.lumped_mean, d.lumped_mean_se),
+                d.lumped_range.0,
+                d.lumped_range.1
+            ),
             ppm: "no inverse".into(),
             agree: Agreement::No,
             note: "Measured from the wave-speed deficit against the exact inverse at equal U and dt; it does not depend on C or U. Quadratic splines with 3 x 3 particles per cell give about 1/4; the paper's 1/16 is not reproduced.".into(),
@@ -499,9 +554,9 @@ fn claims(f: &Findings) -> Vec<Claim> {
             flip: format!(
                 "row 4 growth at C = {}: lumped {}, series {}, exact {} (cost per step x{:.1} series, x{:.1} exact); wave damping grid Rm exact/lumped {:.2} to {:.2}; RT doubling grid Rm of the exact inverse {}",
                 r.row4.c,
-                fixed(r.row4.lumped, 3),
-                fixed(r.row4.series, 3),
-                fixed(r.row4.exact, 3),
+                measured(r.row4.lumped, r.row4.lumped_se),
+                measured(r.row4.series, r.row4.series_se),
+                measured(r.row4.exact, r.row4.exact_se),
                 r.row4_cost_series,
                 r.row4_cost_exact,
                 h.exact_over_lumped_range.0,
@@ -515,9 +570,18 @@ fn claims(f: &Findings) -> Vec<Claim> {
         Claim {
             statement: "Sec. IV.A: FLIP's diffusivity does not depend on the flow velocity (Galilean invariance)".into(),
             paper: "independent of u".into(),
-            flip: format!("eta_num at dt = dx/8, {n_hi} cells: U = 0: {}, U = 2: {}, U = {sweep_last}: {} (exact inverse {} and {})", g3(sl[0]), g3(sl[1]), g3(sl[2]), g3(se[0]), g3(se[2])),
-            ppm: format!("U = 0: {}, U = 2: {}, U = {sweep_last}: {}", g3(sp[0]), g3(sp[1]), g3(sp[2])),
-            agree: if (sl[2] / sl[0] - 1.0).abs() < 0.2 { Agreement::Yes } else { Agreement::Partly },
+            flip: format!(
+                "eta_num at dt = dx/8, {n_hi} cells: U = 0: {}, U = 2: {}, U = {sweep_last}: {} (exact inverse {} and {})",
+                est(sl[0]),
+                est(sl[1]),
+                est(sl[2]),
+                est(se[0]),
+                est(se[2])
+            ),
+            ppm: format!("U = 0: {}, U = 2: {}, U = {sweep_last} (C = 1, exact shift): {}", est(sp[0]), est(sp[1]), est(sp[2])),
+            // Independent of U: the largest flow's eta_num within 20% or within two combined
+            // standard errors of the one at rest.
+            agree: if (sl[2].value - sl[0].value).abs() < (0.2 * sl[0].value).max(2.0 * sl[0].se.hypot(sl[2].se)) { Agreement::Yes } else { Agreement::Partly },
             note: "At U = 8 the Courant number is 1 and PPM's remap is an exact shift by one cell, so its diffusion vanishes there; between, it grows with U.".into(),
         },
     ]
@@ -534,10 +598,10 @@ fn tables(f: &Findings) -> Vec<(String, Table)> {
         v.push((format!("grid_rm_n{}", g.n), t));
     }
     let cb = f.wave.double_interpolation.curves.iter().fold(
-        Table::new(["inverse_0lumped_1series", "cells_per_wavelength", "U", "C", "c_B"]),
+        Table::new(["inverse_0lumped_1series", "cells_per_wavelength", "U", "C", "c_B", "c_B_se"]),
         |t, c| {
             let code = if c.method == Method::Lumped { 0.0 } else { 1.0 };
-            c.points.iter().fold(t, |t, p| t.numbers(&[code, c.n as f64, c.u, p.0, p.1]))
+            c.points.iter().fold(t, |t, p| t.numbers(&[code, c.n as f64, c.u, p.c, p.c_b, p.se]))
         },
     );
     v.push(("c_b".into(), cb));
@@ -564,8 +628,11 @@ fn wave_runs(f: &Findings) -> Table {
         "gamma",
         "gamma_se",
         "eta_num",
+        "eta_num_se",
         "grid_rm",
+        "grid_rm_se",
         "speed_rel_err",
+        "speed_rel_err_se",
         "steps",
         "t_end",
         "cells_moved",
@@ -585,8 +652,11 @@ fn wave_runs(f: &Findings) -> Table {
             r.gamma,
             r.gamma_se,
             r.eta_num,
+            r.eta_num_se,
             r.grid_rm,
+            r.grid_rm_se,
             r.speed_err,
+            r.speed_err_se,
             r.steps,
             w.t_end(),
             w.cells_moved(),
@@ -662,6 +732,7 @@ fn rt_runs(f: &Findings) -> Table {
         "C_alfven_actual",
         "eta",
         "gamma",
+        "gamma_se",
         "fit_t1",
         "stopped",
         "wall_s",
@@ -676,6 +747,7 @@ fn rt_runs(f: &Findings) -> Table {
             r.c_actual,
             r.rt.eta,
             r.gamma,
+            r.gamma_se,
             r.fit_t1,
             if r.stopped.is_some() { 1.0 } else { 0.0 },
             r.wall_s,
