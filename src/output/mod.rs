@@ -1,5 +1,6 @@
-//! Output: figures, atomic writes and the files of a run.
+//! Output: figures, atomic writes, the files of a run and their VTK versions.
 
 pub mod atomic;
 pub mod figures;
 pub mod run;
+pub mod vtk;

@@ -153,47 +153,23 @@ pub fn conserved_momentum(settings: &Settings) -> [bool; 3] {
     [b.periodic(0) && !noslip && g[0] == 0.0, b.periodic(1) && !noslip && g[1] == 0.0, !noslip]
 }
 
-/// Write the cell, vertex and back-end arrays of the current state into `dir`.
+/// Write the cell, vertex and back-end arrays of the current state into `dir`, as .npy and
+/// as VTK ([`crate::output::vtk`]).
 pub fn write_snapshot(dir: &Path, sim: &State) -> io::Result<()> {
     std::fs::create_dir_all(dir)?;
     let mesh = &sim.mesh;
     let topo = &mesh.topo;
     let (nx, ny) = (topo.nx() as u64, topo.ny() as u64);
     let (nvx, nvy) = (topo.axes[0].vertices() as u64, topo.axes[1].vertices() as u64);
-    let g = &sim.grid;
-    let physics = &sim.settings.physics;
-    let nc = mesh.ncells();
-    let rho: Vec<f64> = (0..nc).map(|c| g.cmass[c] / sim.geom.volume[c]).collect();
-    let p: Vec<f64> = (0..nc).map(|c| physics.pressure(rho[c], g.eint[c])).collect();
-    let mut vort = vec![0.0; nc];
-    vorticity(mesh, sim.geom, &g.u, &mut vort);
-    let centres: Vec<[f64; 2]> = (0..nc).map(|c| centroid(&mesh.corners(c))).collect();
-    let mut cells: Vec<(&str, Vec<f64>)> = vec![
-        ("cell_x", centres.iter().map(|c| c[0]).collect()),
-        ("cell_y", centres.iter().map(|c| c[1]).collect()),
-        ("rho", rho),
-        ("p", p),
-        ("eint", g.eint.clone()),
-        ("vorticity", vort),
-    ];
-    if physics.field.any() {
-        cells.extend([("bx", g.b.x.clone()), ("by", g.b.y.clone()), ("bz", g.b.z.clone())]);
-        cells.extend([("mx", g.m.x.clone()), ("my", g.m.y.clone()), ("mz", g.m.z.clone())]);
-    }
+    let centres: Vec<[f64; 2]> = (0..mesh.ncells()).map(|c| centroid(&mesh.corners(c))).collect();
+    let mut cells: Vec<(&str, Vec<f64>)> =
+        vec![("cell_x", centres.iter().map(|c| c[0]).collect()), ("cell_y", centres.iter().map(|c| c[1]).collect())];
+    cells.extend(cell_arrays(sim));
     for (name, data) in &cells {
         write_atomic(&dir.join(format!("{name}.npy")), &npy_bytes(&[ny, nx], data)?)?;
     }
-    let mut vertices: Vec<(&str, Vec<f64>)> = vec![
-        ("x", mesh.x.clone()),
-        ("y", mesh.y.clone()),
-        ("ux", g.u.x.clone()),
-        ("uy", g.u.y.clone()),
-        ("uz", g.u.z.clone()),
-        ("vmass", g.vmass.clone()),
-    ];
-    if physics.field.in_plane() {
-        vertices.push(("az", sim.az.to_vec()));
-    }
+    let mut vertices: Vec<(&str, Vec<f64>)> = vec![("x", mesh.x.clone()), ("y", mesh.y.clone())];
+    vertices.extend(vertex_arrays(sim));
     for (name, data) in &vertices {
         write_atomic(&dir.join(format!("{name}.npy")), &npy_bytes(&[nvy, nvx], data)?)?;
     }
@@ -202,7 +178,34 @@ pub fn write_snapshot(dir: &Path, sim: &State) -> io::Result<()> {
             write_atomic(&dir.join(format!("{name}.npy")), &npy_bytes(&[data.len() as u64], &data)?)?;
         }
     }
-    Ok(())
+    crate::output::vtk::write_grid(dir, sim)?;
+    crate::output::vtk::write_particles(dir, sim)
+}
+
+/// The cell arrays of a snapshot under their .npy names (C order over [ny, nx]).
+pub fn cell_arrays(sim: &State) -> Vec<(&'static str, Vec<f64>)> {
+    let (mesh, g, physics) = (sim.mesh, sim.grid, &sim.settings.physics);
+    let nc = mesh.ncells();
+    let rho: Vec<f64> = (0..nc).map(|c| g.cmass[c] / sim.geom.volume[c]).collect();
+    let p: Vec<f64> = (0..nc).map(|c| physics.pressure(rho[c], g.eint[c])).collect();
+    let mut vort = vec![0.0; nc];
+    vorticity(mesh, sim.geom, &g.u, &mut vort);
+    let mut cells = vec![("rho", rho), ("p", p), ("eint", g.eint.clone()), ("vorticity", vort)];
+    if physics.field.any() {
+        cells.extend([("bx", g.b.x.clone()), ("by", g.b.y.clone()), ("bz", g.b.z.clone())]);
+        cells.extend([("mx", g.m.x.clone()), ("my", g.m.y.clone()), ("mz", g.m.z.clone())]);
+    }
+    cells
+}
+
+/// The vertex arrays of a snapshot under their .npy names (one value per mesh vertex).
+pub fn vertex_arrays(sim: &State) -> Vec<(&'static str, Vec<f64>)> {
+    let g = sim.grid;
+    let mut vertices = vec![("ux", g.u.x.clone()), ("uy", g.u.y.clone()), ("uz", g.u.z.clone()), ("vmass", g.vmass.clone())];
+    if sim.settings.physics.field.in_plane() {
+        vertices.push(("az", sim.az.to_vec()));
+    }
+    vertices
 }
 
 /// Largest |x(t) - x(0)| of a history column, relative to |x(0)| when `relative`.

@@ -3,11 +3,12 @@
 //! stop (after the step in progress), and `flipmhd run --resume DIR` continues it with the
 //! same bits as a run that never stopped.
 
-use flipmhd::backend::Backend;
+use flipmhd::backend::{Backend, BackendArrays};
 use flipmhd::checkpoint::{self, Checkpoint, Provenance};
 use flipmhd::error::{InputError, Trouble};
 use flipmhd::output::atomic::write_atomic;
 use flipmhd::output::run::{history_csv, run_figures, scene_toml, summary, write_snapshot, RunDir, Status};
+use flipmhd::output::vtk::write_series;
 use flipmhd::scene::file::{self, CheckpointEvery, RunTable, SceneFile};
 use flipmhd::scene::{resolve, Resolved, Settings};
 use flipmhd::simulation::{Ended, Event, Simulation, State};
@@ -128,12 +129,13 @@ pub fn resume_run(dir: &Path, scene: Option<&Path>, overrides: &[String], option
         let line = a.lines().zip(b.lines()).find(|(x, y)| x != y).map(|(x, _)| x.to_string()).unwrap_or_default();
         return Err(InputError::new(format!("checkpoint {} is of another scene (first difference: `{line}`)", path.display())).into());
     }
+    let sim = Simulation::resume(resolved, backend, &ck.core, &ck.backend)
+        .map_err(|e| RunError::from(e).with_context(&format!("checkpoint {}", path.display())))?;
+    // Bits are the same only with the same code: said once the checkpoint is taken.
     let here = commit();
     if ck.provenance.commit != here {
         eprintln!("warning: checkpoint written by commit {}, resuming with commit {here}", ck.provenance.commit);
     }
-    let sim = Simulation::resume(resolved, backend, &ck.core, &ck.backend)
-        .map_err(|e| RunError::from(e).with_context(&format!("checkpoint {}", path.display())))?;
     run_dir.resume()?;
     drive(sim, &run_dir, options)
 }
@@ -180,12 +182,12 @@ fn drive(mut sim: Simulation, dir: &RunDir, options: RunOptions) -> Result<Outco
         b
     });
     let signalled = || options.signal.map(|s| s.load(Ordering::SeqCst)).filter(|&s| s != 0);
-    let snap_root = dir.path().join("snapshots");
+    let snap_root = dir.path();
     let mut io_error: Option<std::io::Error> = None;
     let (result, interrupted) = loop {
         let mut observe = |event, s: &State| match event {
             Event::Snapshot(t) => {
-                let sub = snap_root.join(format!("{:02}_t{t:.4}", s.snapshot));
+                let sub = snap_root.join(snapshot_dir(s.snapshot, t)).to_path_buf();
                 if let Err(e) = write_snapshot(&sub, s) {
                     io_error.get_or_insert(e);
                 }
@@ -267,11 +269,19 @@ fn finish(sim: &Simulation, path: &Path, trouble: Option<Trouble>, interrupted: 
     if sim.settings.output.figures {
         run_figures(path, &sim, &status)?;
     }
+    let series: Vec<(f64, String)> =
+        sim.settings.output.snapshots[..sim.snapshot].iter().enumerate().map(|(k, &t)| (t, snapshot_dir(k, t))).collect();
+    write_series(path, &series, matches!(sim.backend.arrays(), BackendArrays::Particles(_)))?;
     let ck = path.join(checkpoint::FILE_NAME);
     if stopped.is_none() && interrupted.is_none() && ck.exists() {
         std::fs::remove_file(ck)?;
     }
     Ok(Outcome { dir: path.to_path_buf(), stopped, interrupted, summary })
+}
+
+/// The directory of snapshot `index` at time `t`, relative to the run directory.
+fn snapshot_dir(index: usize, t: f64) -> String {
+    format!("snapshots/{index:02}_t{t:.4}")
 }
 
 /// SIGINT or SIGTERM by name.
