@@ -5,7 +5,9 @@
 //! sqrt(k g): sound speed k a / sqrt(kg) with a^2 = gamma p_i / rho_mean at the interface,
 //! field strength (kA)^2 / (kg) with A^2 = B^2 / rho_mean and B parallel to the interface.
 //! The interface velocity carries a single incompressible mode of amplitude
-//! `amplitude * sqrt(g/k)`. Growth rates follow Chandrasekhar (Eq. 38):
+//! `amplitude * sqrt(g/k)`; a start at rest with the interface displaced by
+//! `displacement / k` is its alternative (see [`Params`]). Growth rates follow Chandrasekhar
+//! (Eq. 38):
 //! gamma^2 / (kg) = A_t - (kA)^2 / (kg).
 
 use crate::error::InputError;
@@ -45,11 +47,27 @@ struct Params {
     /// Interface velocity in units of sqrt(g/k).
     amplitude: f64,
     pressure: Pressure,
+    /// Interface displacement X in units of 1/k (0: none), x_i + X cos(k (y - y0)) / k, as its
+    /// linear density perturbation -(rho_heavy - rho_light) X cos(k (y - y0)) / k spread evenly
+    /// over one cell width on either side of the interface (a sharp displaced interface would
+    /// move no particle of a lattice for X below its spacing). The layers keep the continuum
+    /// hydrostatic pressure of the undisplaced state: a density that varies along y has no
+    /// discrete hydrostatic balance, so none is solved; the y-uniform part of the mismatch
+    /// relaxes in the first steps.
+    displacement: f64,
 }
 
 impl Default for Params {
     fn default() -> Self {
-        Params { rho_light: 1.0, rho_heavy: 4.0, field: 0.262, sound: 458.0, amplitude: 1e-3, pressure: Pressure::Hydrostatic }
+        Params {
+            rho_light: 1.0,
+            rho_heavy: 4.0,
+            field: 0.262,
+            sound: 458.0,
+            amplitude: 1e-3,
+            pressure: Pressure::Hydrostatic,
+            displacement: 0.0,
+        }
     }
 }
 
@@ -63,6 +81,8 @@ struct RtScene {
     y0: f64,
     p_interface: f64,
     b_y: f64,
+    /// Half-width of the displacement's density perturbation: one cell along x.
+    half_width: f64,
 }
 
 impl Generator for RayleighTaylor {
@@ -99,6 +119,9 @@ impl Generator for RayleighTaylor {
         if p.field < 0.0 {
             return Err(InputError::new(format!("scene.params.field = {} must not be negative", p.field)));
         }
+        if !p.displacement.is_finite() {
+            return Err(InputError::new(format!("scene.params.displacement = {} must be finite", p.displacement)));
+        }
         let g = match s.physics.gravity {
             Some([gx, gy]) if gx < 0.0 && gy == 0.0 => -gx,
             _ => return Err(InputError::new("physics.gravity: the rt scene needs gravity along -x, [-g, 0]")),
@@ -117,13 +140,15 @@ impl Generator for RayleighTaylor {
             y0: s.extent[1][0],
             p_interface,
             b_y: (alfven2 * rho_mean).sqrt(),
+            half_width: (s.extent[0][1] - s.extent[0][0]) / s.nx as f64,
             p,
         }))
     }
 }
 
-impl InitialCondition for RtScene {
-    fn density(&self, x: [f64; 2]) -> f64 {
+impl RtScene {
+    /// The undisplaced layers.
+    fn layers(&self, x: [f64; 2]) -> f64 {
         let d = x[0] - self.x_interface;
         // A sample on the interface (an odd number of cells puts a row of particles there) gets
         // the mean density, whatever the rounding of its position: the row stays uniform in y,
@@ -137,10 +162,25 @@ impl InitialCondition for RtScene {
         }
     }
 
+    /// The displacement's density perturbation at `x`.
+    fn displaced(&self, x: [f64; 2]) -> f64 {
+        if self.p.displacement == 0.0 || (x[0] - self.x_interface).abs() >= self.half_width {
+            return 0.0;
+        }
+        let column = -(self.p.rho_heavy - self.p.rho_light) * self.p.displacement / self.k * (self.k * (x[1] - self.y0)).cos();
+        column / (2.0 * self.half_width)
+    }
+}
+
+impl InitialCondition for RtScene {
+    fn density(&self, x: [f64; 2]) -> f64 {
+        self.layers(x) + self.displaced(x)
+    }
+
     fn pressure(&self, x: [f64; 2]) -> f64 {
         match self.p.pressure {
             Pressure::Constant => self.p_interface,
-            Pressure::Hydrostatic => self.p_interface + self.density(x) * self.g * (self.x_interface - x[0]),
+            Pressure::Hydrostatic => self.p_interface + self.layers(x) * self.g * (self.x_interface - x[0]),
         }
     }
 
@@ -157,7 +197,7 @@ impl InitialCondition for RtScene {
     }
 
     fn hydrostatic(&self) -> bool {
-        self.p.pressure == Pressure::Hydrostatic
+        self.p.pressure == Pressure::Hydrostatic && self.p.displacement == 0.0
     }
 
     fn label(&self, x: [f64; 2]) -> u32 {
@@ -168,5 +208,39 @@ impl InitialCondition for RtScene {
 impl Scene for RtScene {
     fn params(&self) -> toml::Table {
         params_table(&self.p)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn scene(displacement: f64) -> RtScene {
+        let p = Params { displacement, ..Params::default() };
+        RtScene { k: 1.0, g: 1.0, x_interface: 2.0 * PI, y0: 0.0, p_interface: 1e5, b_y: 0.0, half_width: 4.0 * PI / 30.0, p }
+    }
+
+    #[test]
+    fn displacement_is_the_interface_mass_of_a_displaced_column() {
+        // Without a displacement the layers are as before; with one, each column's mass changes
+        // by -(rho_heavy - rho_light) X cos(ky) / k within one cell of the interface, and the
+        // pressure stays that of the undisplaced layers.
+        let (plain, moved) = (scene(0.0), scene(1e-3));
+        assert!(plain.hydrostatic() && !moved.hydrostatic());
+        let n = 30_000;
+        let (lo, hi) = (plain.x_interface - 1.0, plain.x_interface + 1.0);
+        for y in [0.0, 0.7, 2.0] {
+            let column = |s: &RtScene| {
+                (0..n).map(|i| s.density([lo + (i as f64 + 0.5) * (hi - lo) / n as f64, y])).sum::<f64>() * (hi - lo) / n as f64
+            };
+            let expected = -3.0 * 1e-3 * f64::cos(y);
+            let got = column(&moved) - column(&plain);
+            // Midpoint quadrature: the edges of the spread fall between the points (4e-7).
+            assert!((got - expected).abs() < 1e-6, "y {y}: {got} against {expected}");
+            for x in [lo, plain.x_interface - 0.1, hi] {
+                assert_eq!(moved.pressure([x, y]), plain.pressure([x, y]));
+            }
+        }
+        assert_eq!(plain.density([plain.x_interface + 0.1, 0.3]), 4.0);
     }
 }

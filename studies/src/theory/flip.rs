@@ -124,6 +124,24 @@ impl ParticleColumn {
         u
     }
 
+    /// Vertex and cell amplitudes of a particle density perturbation `density(x, y)` (complex
+    /// values at a particle, y from the mesh's low edge) carried as particle masses d rho V_p:
+    /// sum_p dm_p N_v (the vertex masses) and sum_p dm_p S_pc (the cell masses).
+    pub fn gather_mass(&self, col: &Column, density: &dyn Fn(f64, f64) -> C64) -> (Vec<C64>, Vec<C64>) {
+        let mut vertex = vec![C64::new(0.0, 0.0); self.nv];
+        let mut cell = vec![C64::new(0.0, 0.0); self.nx];
+        for p in &self.particles {
+            let dm = density(p.x, p.y - col.y0) * p.volume;
+            for &(r, ph, w, _) in &p.vertices {
+                vertex[r] += ph.conj() * dm * w;
+            }
+            for &(c, ph, w, _) in &p.cells {
+                cell[c] += ph.conj() * dm * w;
+            }
+        }
+        (vertex, cell)
+    }
+
     /// Vertex masses sum_p m_p N_v(x_p) (Eq. 30c), per vertex row.
     pub fn vertex_masses(&self) -> Vec<f64> {
         let mut m = vec![0.0; self.nv];

@@ -74,3 +74,63 @@ impl RtModel {
             .find(|&t0| (fit_rate(&replay, t0, t1).rate / rate - 1.0).abs() < tol)
     }
 }
+
+/// The rate of a run fitted on the settled window: from the earliest start where a perfect
+/// run's fit is within `tol` of the mode (at least `min_length` long) to the end of the linear
+/// phase (sqrt(E) = `limit`, the rt study's 0.05); `None` where no such window exists.
+pub fn settled_fit(model: &RtModel, start: &State, history: &[(f64, f64)], limit: f64, min_length: f64, tol: f64) -> Option<RateFit> {
+    let t1 = linear_end(history, 1.0, limit);
+    let t0 = model.settled_start(start, t1, min_length, tol)?;
+    Some(fit_rate(history, t0, t1))
+}
+
+/// Enstrophy of Fourier mode `mode` across y of a cell field of vorticities (row-major, ny rows
+/// of nx cells, as the run's `vorticity.npy`) on a uniform mesh: (ny / 2) sum_i V |w_i|^2 with
+/// w_i = (2 / ny) sum_j w_ij e^{-i k (j + 1/2) dy}. The total enstrophy of a run mixes in the
+/// harmonics that PPM's interface fluxes seed; this is the mode's share.
+pub fn mode_enstrophy(vorticity: &[f64], nx: usize, ny: usize, cell_volume: f64, mode: usize) -> f64 {
+    let theta = 2.0 * std::f64::consts::PI * mode as f64 / ny as f64;
+    (0..nx)
+        .map(|i| {
+            let a: super::column::C64 = (0..ny).map(|j| super::column::phase(-theta * (j as f64 + 0.5)) * vorticity[j * nx + i]).sum();
+            (a * (2.0 / ny as f64)).norm_sqr()
+        })
+        .sum::<f64>()
+        * 0.5
+        * ny as f64
+        * cell_volume
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn fit_recovers_an_exponential_and_its_scatter() {
+        let h: Vec<(f64, f64)> = (0..=100).map(|n| (0.1 * n as f64, 3.0 * (1.4 * 0.1 * n as f64).exp())).collect();
+        let f = fit_rate(&h, 2.0, 8.0);
+        assert!((f.rate - 0.7).abs() < 1e-12 && f.stderr < 1e-12 && f.points == 61);
+        // Alternating noise of 1% in E: the standard error is what the residuals say.
+        let noisy: Vec<(f64, f64)> = h.iter().enumerate().map(|(n, p)| (p.0, p.1 * if n % 2 == 0 { 1.01 } else { 0.99 })).collect();
+        let f = fit_rate(&noisy, 2.0, 8.0);
+        assert!((f.rate - 0.7).abs() < 3.0 * f.stderr && f.stderr > 1e-4, "{f:?}");
+        // sqrt(E) = sqrt(3) e^{0.7 t} passes sqrt(3) e^{0.7 x 5.05} between t = 5.0 and 5.1.
+        assert!((linear_end(&h, 1.0, 3f64.sqrt() * (0.7f64 * 5.05).exp()) - 5.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn mode_enstrophy_picks_one_mode() {
+        // w = cos(k y) (mode 1) + 3 cos(2 k y) (mode 2) on 4 x 12 cells: the shares are
+        // (ny / 2) V nx a^2 for each.
+        let (nx, ny, v) = (4, 12, 0.5);
+        let dy = 2.0 * std::f64::consts::PI / ny as f64;
+        let w: Vec<f64> = (0..ny * nx)
+            .map(|q| {
+                let y = (q / nx) as f64 * dy + 0.5 * dy;
+                y.cos() + 3.0 * (2.0 * y).cos()
+            })
+            .collect();
+        let e = |m| mode_enstrophy(&w, nx, ny, v, m);
+        assert!((e(1) - 6.0 * v * 4.0).abs() < 1e-12 && (e(2) - 6.0 * v * 36.0).abs() < 1e-12 && e(3) < 1e-24);
+    }
+}

@@ -42,8 +42,13 @@
 //!      times the volume change from B V (the field is then re-projected) and leaves the
 //!      pressure as the phase made it (rho e = p / (gamma - 1) is continuous). Vertex masses
 //!      are the quarter-sums of the cell masses. The sign-dependent (upwind) part of the
-//!      interface fluxes has no component in the mode but seeds its even harmonics at first
-//!      order: [`upwind`] replays it resolved in y.
+//!      interface fluxes has no component in the mode but seeds its harmonics at first
+//!      order: [`upwind`] replays it resolved in y. From the exact (sharp) start the jump
+//!      the limiter leaves is the whole density jump, and where the harmonics grow faster
+//!      than the mode (row 1 at 30 x 15: m = 2, 3 at 0.82 against 0.68) they carry a growing
+//!      share of the enstrophy (43% by t = 12): a perfect run of PPM's discretisation reads
+//!      its total enstrophy faster than the mode's rate, by an amount that depends on the
+//!      window, and only the replay describes it.
 //!    - FLIP ([`flip`]): the particles move with the bilinear image of the vertex
 //!      displacement, so the vertex masses change by sum_p m_p grad N_v . xi_p; the velocity
 //!      the grid sees next is u + W (u_L - u) with W the mass-weighted bilinear round trip
@@ -71,12 +76,14 @@
 //! - The linearisation is about the equilibrium lattice of particles (jitter 0): the transfer
 //!   weights are those of the seeding lattice; what the particles carry beyond what the grid
 //!   sees (the null space of the gather) never reaches the grid at first order.
-//! - The equilibrium density of PPM: interpolated from the particles with the B-spline (the
-//!   code's start today) or the exact cell averages (issue 11's exact start), see
-//!   [`Equilibrium`]; FLIP's is always its particles'.
-//! - The run's initial velocity is sampled at the particles and gathered to the vertices, as
-//!   the code does; [`RtModel::replay`] runs the linear problem from it, so that a fit of the
-//!   model's own enstrophy history says what a window does to a perfect run ([`measure`]).
+//! - The equilibrium density of PPM: the exact cell averages (issue 11's exact start, the
+//!   code's) or, for comparison, the particles' B-spline interpolation PPM started from
+//!   before, see [`Equilibrium`]; FLIP's is always its particles'.
+//! - The run's initial velocity as the method makes it: FLIP samples it at the particles and
+//!   gathers it to the vertices, PPM takes the mass-weighted mean over each dual cell (3.5%
+//!   more enstrophy than the gather at 30 x 15). [`RtModel::replay`] (PPM:
+//!   [`upwind::UpwindReplay`]) runs the linear problem from it, so that a fit of the model's
+//!   own enstrophy history says what a window does to a perfect run ([`measure`]).
 
 pub mod column;
 pub mod dense;
@@ -100,13 +107,16 @@ pub enum Variant {
     Ppm,
 }
 
-/// PPM's equilibrium cell densities.
+/// PPM's start: its equilibrium cell densities and its initial vertex velocities.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Equilibrium {
-    /// Interpolated from the seeded particles with the B-spline of the method's order, as both
-    /// back ends start today: the two cells at the interface are mollified.
+    /// Interpolated from the seeded particles with the B-spline of the method's order, the
+    /// velocity gathered from them: the start PPM had before issue 11 (the two cells at the
+    /// interface mollified). No PPM run starts from it now; the model keeps it to show what
+    /// the start changes (row 1 at 30 x 15: 0.6665 against 0.6800).
     Interpolated,
-    /// Exact cell averages of the sharp profile (the exact start of issue 11).
+    /// Exact cell averages of the sharp profile and dual-cell mass-weighted mean velocities
+    /// (`quadrature::integrate_initial`, the exact start of issue 11): PPM's start.
     Exact,
 }
 
@@ -167,7 +177,7 @@ impl RtConfig {
             ppc: [3, 3],
             order: 2,
             steepening: false,
-            ppm_start: Equilibrium::Interpolated,
+            ppm_start: Equilibrium::Exact,
             inverse: FlipInverse::Lumped,
             mode: 1,
         };

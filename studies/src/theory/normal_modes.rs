@@ -34,6 +34,8 @@ pub struct RtModel {
     particles: ParticleColumn,
     /// Vertex masses of the equilibrium per row.
     pub vertex_mass: Vec<f64>,
+    /// FLIP's velocity round trip on vertex vectors (the identity for PPM).
+    round_trip: Mat,
     /// The fastest mode, once computed.
     fastest: std::cell::OnceCell<Mode>,
     /// Cell densities of the equilibrium per row.
@@ -202,7 +204,11 @@ impl RtModel {
         }
         let accel = Mat::from_fn(2 * nv, 2 * nv, |p, q| force[(p, q)] / lin.vertex_mass[p / 2]);
         let proj = solenoidal_projection(&col, &lin.vertex_mass);
-        let step = step_map(cfg, variant, &col, &particles, &lin.vertex_mass, &proj, &accel);
+        let round_trip = match variant {
+            Variant::Flip => per_component(&particles.velocity_round_trip()),
+            Variant::Ppm => Mat::identity(2 * nv, 2 * nv),
+        };
+        let step = step_map(cfg, variant, &col, &particles, &lin.vertex_mass, (&proj, &accel, &round_trip));
         RtModel {
             vorticity: col.vorticity(),
             col,
@@ -217,6 +223,7 @@ impl RtModel {
             particles,
             vertex_mass: lin.vertex_mass,
             density: lin.density,
+            round_trip,
             fastest: std::cell::OnceCell::new(),
         }
     }
@@ -272,24 +279,64 @@ impl RtModel {
     }
 
     /// The run's velocity start: the rt generator's incompressible interface mode of
-    /// amplitude `amplitude` sqrt(g/k) sampled at the particles and gathered to the vertices.
+    /// amplitude `amplitude` sqrt(g/k), as the method starts from it: sampled at the particles
+    /// and gathered to the vertices (FLIP, and PPM's [`Equilibrium::Interpolated`]), or the
+    /// mass-weighted mean over each vertex's dual cell (PPM's exact start,
+    /// `quadrature::integrate_initial`).
     pub fn velocity_start(&self, cfg: &RtConfig, amplitude: f64) -> State {
         let x_interface = 0.5 * (cfg.extent[0][0] + cfg.extent[0][1]);
         let k = self.col.k;
         let amp = amplitude * (cfg.gravity / k).sqrt();
-        let field = |x: f64, y: f64| {
-            let d = x - x_interface;
-            let a = amp * (-k * d.abs()).exp();
-            let e = phase(k * y);
-            [e * a, e * C64::new(0.0, -a * d.signum())]
+        let u = match (self.variant, cfg.ppm_start) {
+            (Variant::Ppm, Equilibrium::Exact) => self.dual_cell_velocity(cfg, amp, x_interface),
+            _ => {
+                let field = |x: f64, y: f64| {
+                    let d = x - x_interface;
+                    let a = amp * (-k * d.abs()).exp();
+                    let e = phase(k * y);
+                    [e * a, e * C64::new(0.0, -a * d.signum())]
+                };
+                State::from_vec(self.particles.gather_velocity(&self.col, &field))
+            }
         };
-        let u = State::from_vec(self.particles.gather_velocity(&self.col, &field));
         self.state(&u, &State::zeros(2 * self.nv()))
     }
 
-    /// A displacement start: the vertices (and with them the particles, or the remapped
-    /// density) displaced by the continuum mode of interface displacement `eta` / k, made
-    /// discretely solenoidal by P, at rest.
+    /// Vertex amplitudes of the interface mode averaged over the dual cells with the exact
+    /// density: int rho u dV / int rho dV over [x_r - dx/2, x_r + dx/2] (within the walls) x
+    /// [y_j - dy/2, y_j + dy/2]. The density does not vary along y, so the y-average is the
+    /// factor sinc(k dy / 2) on e^{iky_j}; along x the profile a e^{-k|x - x_i|} (u_x) and
+    /// -i a sign(x - x_i) e^{-k|x - x_i|} (u_y) is integrated in closed form on each side of
+    /// the interface, where the density is constant.
+    fn dual_cell_velocity(&self, cfg: &RtConfig, amp: f64, x_interface: f64) -> State {
+        let (k, dx, x0) = (self.col.k, self.col.dx, self.col.x0);
+        let x1 = x0 + self.col.nx as f64 * dx;
+        let sinc = (0.5 * k * self.col.dy).sin() / (0.5 * k * self.col.dy);
+        // int_a^b e^{-k |x - x_i|} dx with [a, b] on one side of the interface.
+        let decay = |a: f64, b: f64| ((-k * (a - x_interface).abs()).exp() - (-k * (b - x_interface).abs()).exp()).abs() / k;
+        let mut u = State::zeros(2 * self.nv());
+        for r in 0..self.nv() {
+            let (a, b) = ((x0 + (r as f64 - 0.5) * dx).max(x0), (x0 + (r as f64 + 0.5) * dx).min(x1));
+            let (mut mass, mut ux, mut uy) = (0.0, 0.0, 0.0);
+            for (lo, hi, side) in [(a, b.min(x_interface), -1.0), (a.max(x_interface), b, 1.0)] {
+                if hi > lo {
+                    let rho = cfg.density(0.5 * (lo + hi), x_interface);
+                    mass += rho * (hi - lo);
+                    ux += rho * decay(lo, hi);
+                    uy += side * rho * decay(lo, hi);
+                }
+            }
+            u[2 * r] = C64::new(amp * sinc * ux / mass, 0.0);
+            u[2 * r + 1] = C64::new(0.0, -amp * sinc * uy / mass);
+        }
+        u
+    }
+
+    /// A displacement start of the model alone: the vertices (and with them the particles, or
+    /// the remapped density) displaced by the continuum mode of interface displacement `eta` /
+    /// k, made discretely solenoidal by P, at rest. No run starts from it (a run's displacement
+    /// start is [`Self::scene_displacement_start`]); the rt study's perfect runs use it to show
+    /// what a window does to a displacement start.
     pub fn displacement_start(&self, cfg: &RtConfig, eta: f64) -> State {
         let x_interface = 0.5 * (cfg.extent[0][0] + cfg.extent[0][1]);
         let k = self.col.k;
@@ -307,20 +354,73 @@ impl RtModel {
         self.state(&State::zeros(2 * nv), &(&self.proj * x))
     }
 
-    /// Change of u_L per unit cell-mass change dm_c over one step (PPM): the buoyancy g dm_v
-    /// of the quarter-shared masses through the solenoidal projection, dt P M^-1 g Q (vertex
-    /// vector <- cell scalar). Being solenoidal it leaves the pressure error alone.
-    pub(crate) fn mass_forcing(&self, gravity: f64) -> Mat {
-        let q4 = self.col.quarters();
+    /// The rt generator's displacement start (`displacement` X: at rest, the column mass
+    /// -(rho_h - rho_l) X cos(ky) / k spread over one cell on either side of the interface):
+    /// the start (zero) and the constant forcing per step of the mass perturbation it leaves,
+    /// which the flow carries along unchanged at first order. The vertex masses are the
+    /// particles' (FLIP), or the quarter-sums of the cell masses the particles interpolate
+    /// (PPM, [`Equilibrium::Interpolated`]) or of the exact cell averages.
+    pub fn scene_displacement_start(&self, cfg: &RtConfig, eta: f64) -> (State, State) {
+        let x_interface = 0.5 * (cfg.extent[0][0] + cfg.extent[0][1]);
+        let (k, dx) = (self.col.k, self.col.dx);
+        let column = -(cfg.rho_heavy - cfg.rho_light) * eta / k;
+        let density = |x: f64, y: f64| {
+            if (x - x_interface).abs() < dx {
+                phase(k * y) * (column / (2.0 * dx))
+            } else {
+                C64::new(0.0, 0.0)
+            }
+        };
+        let (vertex, cell) = self.particles.gather_mass(&self.col, &density);
+        let dm = match (self.variant, cfg.ppm_start) {
+            (Variant::Flip, _) => State::from_vec(vertex),
+            (Variant::Ppm, start) => {
+                let cell = match start {
+                    Equilibrium::Interpolated => State::from_vec(cell),
+                    Equilibrium::Exact => State::from_fn(self.col.nx, |i, _| {
+                        // The cell's share of [x_i - dx, x_i + dx], its y-average of cos(ky).
+                        let (a, b) = (self.col.x0 + i as f64 * dx, self.col.x0 + (i + 1) as f64 * dx);
+                        let overlap = (b.min(x_interface + dx) - a.max(x_interface - dx)).max(0.0);
+                        let sinc = (k * self.col.dy / 2.0).sin() / (k * self.col.dy / 2.0);
+                        C64::new(column / (2.0 * dx) * overlap * self.col.dy * sinc, 0.0)
+                    }),
+                };
+                self.col.quarters() * cell
+            }
+        };
         let nv = self.nv();
-        let accel = Mat::from_fn(2 * nv, self.col.nx, |p, i| {
-            if p % 2 == 0 {
-                q4[(p / 2, i)] * (-gravity * self.dt / self.vertex_mass[p / 2])
+        let dt = C64::new(self.dt, 0.0);
+        let push = &self.mass_acceleration(cfg.gravity) * dm * dt;
+        let u = match self.variant {
+            Variant::Flip => &self.round_trip * &push,
+            Variant::Ppm => push.clone(),
+        };
+        let forcing = State::from_iterator(
+            4 * nv + self.col.nx,
+            u.iter().copied().chain(push.iter().map(|v| v * dt)).chain(std::iter::repeat_n(C64::new(0.0, 0.0), self.col.nx)),
+        );
+        (State::zeros(4 * nv + self.col.nx), forcing)
+    }
+
+    /// Solenoidal acceleration per unit vertex-mass change, P M^-1 g (vertex vector <- vertex
+    /// scalar): the buoyancy of a mass perturbation through the implicit pressure.
+    fn mass_acceleration(&self, gravity: f64) -> Mat {
+        let nv = self.nv();
+        let accel = Mat::from_fn(2 * nv, nv, |p, r| {
+            if p % 2 == 0 && p / 2 == r {
+                C64::new(-gravity / self.vertex_mass[r], 0.0)
             } else {
                 C64::new(0.0, 0.0)
             }
         });
         &self.proj * accel
+    }
+
+    /// Change of u_L per unit cell-mass change dm_c over one step (PPM): the buoyancy of the
+    /// quarter-shared masses, dt P M^-1 g Q (vertex vector <- cell scalar). Being solenoidal it
+    /// leaves the pressure error alone.
+    pub(crate) fn mass_forcing(&self, gravity: f64) -> Mat {
+        self.mass_acceleration(gravity) * self.col.quarters() * C64::new(self.dt, 0.0)
     }
 
     /// Grid velocities (all vertex components) of a state.
@@ -358,10 +458,18 @@ impl RtModel {
 
     /// The enstrophy history of the linear problem from `start` over `steps` steps: (t, E).
     pub fn replay(&self, start: &State, steps: usize) -> Vec<(f64, f64)> {
+        self.replay_forced(start, None, steps)
+    }
+
+    /// The same with a constant `forcing` added every step (a displacement start).
+    pub fn replay_forced(&self, start: &State, forcing: Option<&State>, steps: usize) -> Vec<(f64, f64)> {
         let mut s = start.clone();
         let mut out = vec![(0.0, self.enstrophy(&s))];
         for n in 1..=steps {
             s = &self.step * s;
+            if let Some(f) = forcing {
+                s += f;
+            }
             out.push((n as f64 * self.dt, self.enstrophy(&s)));
         }
         out
@@ -386,9 +494,9 @@ fn step_map(
     col: &Column,
     particles: &ParticleColumn,
     vertex_mass: &[f64],
-    proj: &Mat,
-    accel: &Mat,
+    ops: (&Mat, &Mat, &Mat),
 ) -> Mat {
+    let (proj, accel, w) = ops;
     let nv = col.nv();
     let nx = col.nx;
     let dt = C64::new(cfg.dt, 0.0);
@@ -418,10 +526,7 @@ fn step_map(
     let id = Mat::identity(2 * nv, 2 * nv);
     let (uu, ux, up) = match variant {
         Variant::Ppm => (lu.clone(), lx.clone(), lp.clone()),
-        Variant::Flip => {
-            let w = per_component(&particles.velocity_round_trip());
-            (&id - &w + &w * &lu, &w * &lx, &w * &lp)
-        }
+        Variant::Flip => (&id - w + w * &lu, w * &lx, w * &lp),
     };
     let (xu, xx, xp) = (&lu * dt, &id + &lx * dt, &lp * dt);
     blocks(&[[&uu, &ux, &up], [&xu, &xx, &xp], [&pu, &px, &pp]])

@@ -14,8 +14,8 @@
 //!   the even harmonics), so the mode sees the mean face value rho_bar; the even part is a
 //!   mass dipole across the interface face that seeds the mean and the even harmonics. The
 //!   mode's model keeps rho_bar; [`super::upwind`] puts the even part back in a y-resolved
-//!   replay: it moves the rate of the mode by less than 1e-4 relative, but the harmonics it
-//!   seeds grow faster and reach the enstrophy of the unmagnetised rows (see there).
+//!   replay: the harmonics it seeds grow faster than the mode in the unmagnetised rows and
+//!   feed back into it (see there).
 //! - Velocities: momentum and dual mass both move by first-order amounts, but the momentum
 //!   flux is (dual mass flux) x (velocity) = second order: the remap leaves the velocity as
 //!   the Lagrangean phase made it.

@@ -12,6 +12,14 @@
 //! mean (m = 0) part of the correction moves no fluid (walls in x, incompressible) and is
 //! dropped. The problem is homogeneous of degree one, so it has growth rates like a linear
 //! one, but the rate depends on the mode's shape, which this replay finds by running it.
+//!
+//! From PPM's exact start the interface lies on a face and the limiter flattens both cells
+//! next to it, so Delta is the whole jump rho_heavy - rho_light. At 30 x 15 without a field
+//! the harmonics m = 2, 3 (discrete rates 0.821, 0.826 against the mode's 0.680) then carry
+//! 15% of the enstrophy by t = 4 and 43% by t = 12; the total reads 0.712 on [4, 14] (the run:
+//! 0.711), the mode's own share 0.684 (the harmonics feed back into it through |A|), and the
+//! asymptotic rate of the degree-one step is 0.823. With (kA)^2/kg = 0.1675 the harmonics are
+//! slower than the mode (m = 2: 0.29) and the total reads the mode's rate within 0.2%.
 
 use super::column::{phase, Mat, C64};
 use super::normal_modes::{RtModel, State};
@@ -58,6 +66,12 @@ impl UpwindReplay {
 
     /// Enstrophy histories (t, total, mode 1) from `start` (a state of mode 1) over `steps`.
     pub fn replay(&self, start: &State, steps: usize) -> Vec<(f64, f64, f64)> {
+        self.replay_forced(start, None, steps)
+    }
+
+    /// The same with a constant `forcing` of mode 1 added every step (a displacement start,
+    /// [`RtModel::scene_displacement_start`]).
+    pub fn replay_forced(&self, start: &State, forcing: Option<&State>, steps: usize) -> Vec<(f64, f64, f64)> {
         let nx = self.models[0].col.nx;
         let mut states: Vec<State> = self.models.iter().map(|m| State::zeros(m.step.nrows())).collect();
         states[0] = start.clone();
@@ -75,6 +89,9 @@ impl UpwindReplay {
             for (k, model) in self.models.iter().enumerate() {
                 let kick = &self.forcing[k] * nalgebra::DVector::from_column_slice(&modal[k]);
                 let mut next = &model.step * &states[k];
+                if let (0, Some(f)) = (k, forcing) {
+                    next += f;
+                }
                 let nu = kick.len();
                 for q in 0..nu {
                     next[q] += kick[q];
