@@ -9,7 +9,7 @@
 //! magnetic-energy change; the same 9 particles in every Lagrangean cell.
 
 use flipmhd_studies::study::{execute, Context};
-use flipmhd_studies::theory::{rt_discrete_rate, RtConfig, Variant};
+use flipmhd_studies::theory::{rt_discrete_rate, Equilibrium, RtConfig, Variant};
 use serde_json::Value;
 
 fn num(v: &Value) -> f64 {
@@ -32,15 +32,18 @@ fn rt_quick_table1_against_the_discrete_theory_and_energy() {
     let s = &report.summary["findings"];
     let table = s["table1"].as_array().expect("table1");
     let fields = [0.0, 0.1675, 0.6, 0.62];
-    // The study's discrete theory is the model's, for each method on the run's own mesh.
+    // The study's discrete theory is the model's, for each method on the run's own mesh (PPM
+    // from the exact cell averages of the sharp interface, as it starts).
     for (r, &field) in fields.iter().enumerate() {
         for (m, v) in [("flip", Variant::Flip), ("ppm", Variant::Ppm)] {
-            let here = rt_discrete_rate(&RtConfig::paper(30, 15, field), v);
+            let cfg = RtConfig { ppm_start: Equilibrium::Exact, ..RtConfig::paper(30, 15, field) };
+            let here = rt_discrete_rate(&cfg, v);
             let study = num(&table[r][m]["discrete"]);
             assert!((study - here).abs() < 1e-9, "row {r} {m}: study's discrete theory {study}, model {here}");
         }
     }
-    // Rows 1-2 on 30 x 15 and 60 x 30: measured, and within 1% of their discrete theory.
+    // Rows 1-2 on 30 x 15 and 60 x 30: the perturbed mode's rate measured, and within 1% of
+    // its discrete theory.
     for e in s["resolution"].as_array().expect("resolution") {
         let (g, ok) = rate(&e["fit"]);
         let d = num(&e["fit"]["discrete"]);
@@ -67,7 +70,9 @@ fn rt_quick_table1_against_the_discrete_theory_and_energy() {
         let ppm = &table[r]["ppm"];
         assert_eq!(ppm["not_growing"], Value::Bool(true), "PPM row {r}");
         let (g, perfect) = (rate(ppm).0, num(&ppm["perfect"]));
-        assert!(g.abs() < 0.03 && (g - perfect).abs() < 1e-3, "PPM row {r}: run {g}, perfect run {perfect}");
+        // (PPM's linearised remap is that of a mollified jump; from the sharp start the model
+        // follows the run to about 10% in rows 3-4.)
+        assert!(g.abs() < 0.04 && (g - perfect).abs() < 0.005, "PPM row {r}: run {g}, perfect run {perfect}");
     }
     let factor = num(&s["row2_over_row4_flip"]);
     assert!(factor > 2.5, "row 2 / row 4 = {factor}");

@@ -56,16 +56,21 @@ pub const MIN_WINDOW: f64 = 2.0;
 /// A growth run's rates: the headline window (its rule), and the class's fixed window.
 #[derive(Clone, Copy, Debug, Serialize)]
 pub struct Fit {
-    /// sqrt(enstrophy) (Eq. 38) and sqrt(kinetic energy) over the headline window.
+    /// The headline: sqrt of the enstrophy of the perturbed mode (m = 1 across y, from the
+    /// snapshots; the whole enstrophy where the run kept none) over the headline window.
     pub enstrophy: Rate,
+    /// sqrt of the whole enstrophy (Eq. 38) and of the kinetic energy over the same window.
+    pub total: Rate,
     pub kinetic: Rate,
     pub rule: WindowRule,
-    /// sqrt(enstrophy) over the fixed window of the class (the former study's reading).
+    /// sqrt of the whole enstrophy over the fixed window of the class (the former study's
+    /// reading).
     pub fixed: Rate,
-    /// sqrt(enstrophy) from the window's start to the end of the linear phase.
+    /// sqrt of the whole enstrophy from the window's start to the end of the linear phase.
     pub to_linear_end: Rate,
-    /// The discrete theory's rate, and what its perfect run reads on the headline and on
-    /// the fixed window (None without a discrete theory).
+    /// The discrete theory's rate, and what its perfect run reads on the headline window (the
+    /// headline's measure) and on the fixed window (the whole enstrophy); None without a
+    /// discrete theory.
     pub discrete: Option<f64>,
     pub perfect: Option<f64>,
     pub perfect_fixed: Option<f64>,
@@ -335,22 +340,25 @@ pub fn fit_growth(r: &CaseResult, class: Growth) -> Fit {
     let (e, k) = (r.samples(&r.enstrophy), r.samples(&r.e_kin));
     let end = linear_end(&e);
     let [f0, f1] = class.fixed;
-    let fixed = Rate::of(&e, f0, f1.min(end));
-    let perfect_samples = r.discrete.as_ref().map(|d| r.samples(&d.replay));
+    // The headline measures the perturbed mode alone where the run kept it.
+    let with_mode = !r.mode.is_empty();
+    let headline = if with_mode { r.mode.clone() } else { e.clone() };
+    let perfect_total = r.discrete.as_ref().map(|d| r.samples(&d.replay));
+    let perfect = r.discrete.as_ref().map(|d| if with_mode { r.samples(&d.replay_mode) } else { r.samples(&d.replay) });
     // A discretisation grows if its fastest mode grows e-fold over the run.
     let grows = |d: &&super::run::Discrete| d.rate * class.t_end > 1.0;
-    let settled = r.discrete.as_ref().filter(grows).zip(perfect_samples.as_ref()).and_then(|(d, p)| settled_window(p, d.rate, end));
+    let settled = r.discrete.as_ref().filter(grows).zip(perfect.as_ref()).and_then(|(d, p)| settled_window(p, d.rate, end));
     let (rule, t0, t1) = settled.map_or((WindowRule::Fixed, f0, f1.min(end)), |(t0, t1)| (WindowRule::Settled, t0, t1));
-    let perfect_on = |a: f64, b: f64| perfect_samples.as_ref().map(|p| Rate::of(p, a, b).value);
     Fit {
-        enstrophy: Rate::of(&e, t0, t1),
+        enstrophy: Rate::of(&headline, t0, t1),
+        total: Rate::of(&e, t0, t1),
         kinetic: Rate::of(&k, t0, t1),
         rule,
-        fixed,
+        fixed: Rate::of(&e, f0, f1.min(end)),
         to_linear_end: Rate::of(&e, t0, end),
         discrete: r.discrete.as_ref().map(|d| d.rate),
-        perfect: perfect_on(t0, t1),
-        perfect_fixed: perfect_on(f0, f1.min(end)),
+        perfect: perfect.as_ref().map(|p| Rate::of(p, t0, t1).value),
+        perfect_fixed: perfect_total.as_ref().map(|p| Rate::of(p, f0, f1.min(end)).value),
         not_growing: r.discrete.as_ref().is_some_and(|d| !grows(&d)),
     }
 }

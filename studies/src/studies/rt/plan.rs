@@ -29,9 +29,9 @@ pub const FIG_DT: f64 = 0.05;
 /// [4, 8] and [12, 24] of the former study are kept as named readings beside it. The
 /// resistivity scan keeps its start 1e-6, end 24 and fixed window [12, 24] (no discrete
 /// theory covers a physical resistivity), its eta = 0 point included.
-pub const FAST: Growth = Growth { amplitude: 1e-6, t_end: 16.0, fixed: [4.0, 8.0] };
-pub const SLOW: Growth = Growth { amplitude: 1e-8, t_end: 40.0, fixed: [12.0, 24.0] };
-pub const SCAN: Growth = Growth { amplitude: 1e-6, t_end: 24.0, fixed: [12.0, 24.0] };
+pub const FAST: Growth = Growth { amplitude: 1e-6, t_end: 16.0, fixed: [4.0, 8.0], sample: 0.25 };
+pub const SLOW: Growth = Growth { amplitude: 1e-8, t_end: 40.0, fixed: [12.0, 24.0], sample: 0.5 };
+pub const SCAN: Growth = Growth { amplitude: 1e-6, t_end: 24.0, fixed: [12.0, 24.0], sample: 0.5 };
 /// The end of the linear phase: where sqrt(enstrophy) first exceeds this (at 30 x 15).
 pub const LINEAR_LIMIT: f64 = 0.05;
 /// The base mesh of Table I.
@@ -43,6 +43,8 @@ pub struct Growth {
     pub amplitude: f64,
     pub t_end: f64,
     pub fixed: [f64; 2],
+    /// Snapshot interval of a Table I run (for the enstrophy of the mode across y).
+    pub sample: f64,
 }
 
 /// The whole step (of dt = 0.05) nearest t.
@@ -179,19 +181,15 @@ impl Case {
     }
 }
 
-/// A Table I or resistivity run: its class sets amplitude and end time.
+/// A Table I or resistivity run: its class sets amplitude and end time; a Table I run keeps
+/// a snapshot every [`Growth::sample`] for the enstrophy of its mode.
+/// The mesh without remap (fitted on the fixed window only) ends with the fixed window: past
+/// it the spurious growth of rows 3-4 tangles the Lagrangean mesh and the step collapses.
 fn growth(purpose: Purpose, variant: Variant, field: f64, class: Growth, nx: usize) -> Case {
-    Case {
-        purpose,
-        variant,
-        lagrangean: variant == Variant::Lag,
-        field,
-        amplitude: class.amplitude,
-        t_end: class.t_end,
-        nx,
-        ny: nx / 2,
-        snapshots: Vec::new(),
-    }
+    let t_end = if variant == Variant::Lag { class.fixed[1] } else { class.t_end };
+    let samples = if matches!(purpose, Purpose::Table { .. }) { (t_end / class.sample).round() as usize } else { 0 };
+    let snapshots = if samples > 0 { (0..=samples).map(|k| k as f64 * class.sample).collect() } else { Vec::new() };
+    Case { purpose, variant, lagrangean: variant == Variant::Lag, field, amplitude: class.amplitude, t_end, nx, ny: nx / 2, snapshots }
 }
 
 /// A run of Figs. 5-8: kA = 0.512 from the larger amplitude, to Fig. 6's time (Eulerian) or

@@ -130,6 +130,7 @@ fn windows_md(f: &Findings) -> String {
         "window (rule)",
         "rate",
         "perfect run, same window",
+        "whole enstrophy, same window",
         "kinetic energy, same window",
         "fixed window",
         "rate, fixed window",
@@ -156,6 +157,7 @@ fn windows_md(f: &Findings) -> String {
                 format!("[{:.2}, {:.2}] ({rule})", e.t0, e.t1),
                 headline(ft),
                 ft.perfect.map_or("-".into(), |p| fixed(p, 4)),
+                rate(&ft.total),
                 rate(&ft.kinetic),
                 format!("[{:.2}, {:.2}]", ft.fixed.t0, ft.fixed.t1),
                 rate(&ft.fixed),
@@ -242,13 +244,16 @@ fn table1(f: &Findings) -> String {
          ka/sqrt(kg) = 458, hydrostatic initial pressure, field B_y parallel to the interface, dt = 0.05 (dt_max; the material \
          Courant number is tiny in the linear phase). Heavy fluid is drawn on top (x up, y across).\n\n\
          ### Table I\n\n\
-         Growth rates gamma/sqrt(kg) of sqrt(enstrophy) (Eq. 38) with the standard error of the least-squares fit of ln E; a \
+         Growth rates gamma/sqrt(kg) of the square root of the enstrophy (Eq. 38) of the perturbed mode (m = 1 across y: the \
+         cell vorticity's Fourier amplitude in each cell row, from snapshots every {} (rows 1-2) and {} (rows 3-4)), with the \
+         standard error of the least-squares fit of its logarithm; the whole enstrophy's rate is given beside it (PPM's upwind \
+         interface fluxes seed harmonics m = 2, 3, ... that grow faster where the field does not hold them, row 1). A \
          rate that is not at least twice its error is given as a bound (\"< 8e-4\"), not as a number. Rows 1-2 start from an \
          interface velocity {:.0e} sqrt(g/k) and run to t = {}; rows 3-4 start from {:.0e} and run to t = {}. The fit window is \
          chosen by one rule for every method, from the discrete theory alone: the longest stretch of the linear phase (up to the \
          last sample before sqrt(E) exceeds {LINEAR_LIMIT}), at least {} long, on which a perfect run of the method's \
-         discretisation (the discrete theory's replay of the same start; PPM's with the upwind part of its interface fluxes and \
-         the harmonics it seeds) grows locally (fitted over {} about each sample) within {}% of its fastest mode. Where no such \
+         discretisation (the discrete theory's replay of the same start, its mode m = 1; PPM's with the upwind part of its \
+         interface fluxes) grows locally (fitted over {} about each sample) within {}% of its fastest mode. Where no such \
          stretch exists (a discretisation that does not grow, PPM in rows 3-4; a perfect run whose rate never settles), and for \
          the mesh without remap (no discrete theory), the fixed windows of the former study are used ([{}, {}] for rows 1-2, \
          [{}, {}] for rows 3-4, ended at the linear limit).\n\n\
@@ -270,9 +275,13 @@ fn table1(f: &Findings) -> String {
          Windows of the Table I fits, and the other readings:\n\n{}\n{}\
          Changed on purpose (issue 11), against the former study: the rows start smaller and run longer (rows 1-2 from 1e-4 to \
          t = 9, rows 3-4 from 1e-6 to t = 24 before), fitted on the window the discrete theory's perfect run gives instead of the \
-         fixed [4, 8] and [12, 24] (which read the start-up transient: FLIP row 1 0.683 there, its perfect run the same); every \
+         fixed [4, 8] and [12, 24] (which read the start-up transient: FLIP row 1 0.683 there, its perfect run the same); the \
+         headline measures the perturbed mode's enstrophy, not the whole enstrophy (which PPM's harmonics lift, and, at 120 x 60 \
+         in row 1, grid-scale modes growing from round-off); every \
          rate carries its standard error, and PPM's rows 3-4 (0.015 before) are bounds: its discretisation does not grow. The \
          resistivity scan's eta = 0 point is its own run with the scan's start and window (it was Table I row 3).\n\n",
+        FAST.sample,
+        SLOW.sample,
         FAST.amplitude,
         FAST.t_end,
         SLOW.amplitude,
@@ -452,24 +461,22 @@ fn energy(f: &Findings) -> String {
         "### Energy\n\n\
          ![Energy error](energy_error.png)\n\n\
          Total energy (kinetic + internal + magnetic + gravitational) change relative to the change of the magnetic energy: at most \
-         {:.2}% for FLIP and {:.2}% for PPM for 1 <= t <= 5; at kAt = {:.2} {:.2}% and {:.2}%; at most {:.2}% and {:.2}% up to \
+         {:.2}% for FLIP and {}% for PPM for 1 <= t <= 5; at kAt = {:.2} {:.2}% and {}%; at most {:.2}% and {}% up to \
          kAt = {:.2}, where the spike is strongly nonlinear (paper: below 1%). Before t = 1 \
          the magnetic-energy change is too small for the ratio to mean anything (the first step's error is comparable to it). \
-         PPM's error is the gravitational energy released by the remap's diffusion of the density jump (E_pot falls from the first \
-         step on), which the remap's energy bookkeeping (`remap_energy = \"total\"`: kinetic and magnetic losses into internal \
-         energy) does not return. A step much shorter than the one before it costs FLIP energy: the same run ended at kAt = 4.67 \
+         PPM's remap keeps the total (`remap_energy = \"total\"`: kinetic and magnetic losses go into internal energy). A step much shorter than the one before it costs FLIP energy: the same run ended at kAt = 4.67 \
          exactly finishes with a step of {:.4} after 0.05, and that one step changes E_tot by {:.2}% of the magnetic-energy \
          change, against {:.3}% per step before it.\n\n\
-         Data: `table1.csv`, `table1_convergence.csv`, `table1_enstrophy.csv`, `numerical_resistivity.csv`, `energy_error.csv`, \
+         Data: `table1.csv`, `table1_fits.csv`, `table1_convergence.csv`, `table1_enstrophy.csv`, `numerical_resistivity.csv`, `energy_error.csv`, \
          `fig0*_flip*.csv` (heavy-fluid particles), the CSV beside each map figure (cell centres and density), `cases/*.json` \
          (each case's histories and frames).\n",
         100.0 * e.max_t1_5[0],
-        100.0 * e.max_t1_5[1],
+        sci(100.0 * e.max_t1_5[1], 1),
         t7 * KA,
         100.0 * e.at_fig7[0],
-        100.0 * e.at_fig7[1],
+        sci(100.0 * e.at_fig7[1], 1),
         100.0 * e.max_to_fig6[0],
-        100.0 * e.max_to_fig6[1],
+        sci(100.0 * e.max_to_fig6[1], 1),
         t6 * KA,
         e.short_dt,
         100.0 * e.short_jump.abs(),
@@ -595,7 +602,12 @@ fn other_claims(f: &Findings) -> Vec<Claim> {
                 100.0 * ef_all,
                 t6 * KA
             ),
-            ppm: format!("{:.0}%; {:.0}%; {:.0}%", 100.0 * e.max_t1_5[1], 100.0 * e.at_fig7[1], 100.0 * e.max_to_fig6[1]),
+            ppm: format!(
+                "{}%; {}%; {}%",
+                sci(100.0 * e.max_t1_5[1], 1),
+                sci(100.0 * e.at_fig7[1], 1),
+                sci(100.0 * e.max_to_fig6[1], 1)
+            ),
             agree: if ef5 < 0.01 && ef_all < 0.01 {
                 Agreement::Yes
             } else if ef5 < 0.01 {
@@ -603,7 +615,7 @@ fn other_claims(f: &Findings) -> Vec<Claim> {
             } else {
                 Agreement::No
             },
-            note: "E_tot: kinetic + internal + magnetic + gravitational; the kA = 0.512 run of Figs. 5-7. FLIP's error grows past 1% only in the nonlinear spike. PPM's is the gravitational energy its remap releases by diffusing the density jump.".into(),
+            note: "E_tot: kinetic + internal + magnetic + gravitational; the kA = 0.512 run of Figs. 5-7. FLIP's error grows past 1% only in the nonlinear spike; PPM's remap keeps the total energy.".into(),
         },
         Claim {
             statement: "RT (Figs. 7-8): Eulerian and Lagrangean calculations have essentially equal magnetic-energy change and enstrophy at kAt = 2.8".into(),

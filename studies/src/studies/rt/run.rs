@@ -68,6 +68,8 @@ pub struct Discrete {
     /// sample times: the linear replay of the step (FLIP), with the upwind part of the
     /// interface fluxes and the harmonics it seeds (PPM, [`UpwindReplay`]).
     pub replay: Vec<f64>,
+    /// The perfect run's enstrophy of the mode (m = 1) alone (PPM's harmonics left out).
+    pub replay_mode: Vec<f64>,
     /// The same from the interface displacement of the continuum mode, at rest (Table I rows
     /// 1-2 at 30 x 15 only; empty otherwise).
     pub replay_displacement: Vec<f64>,
@@ -83,6 +85,8 @@ pub struct CaseResult {
     pub e_mag: Vec<f64>,
     pub dt: Vec<f64>,
     pub frames: Vec<Frame>,
+    /// Table I runs: (t, enstrophy of the mode m = 1 across y) at the snapshot times.
+    pub mode: Vec<(f64, f64)>,
     /// Table I runs of FLIP, PPM and FLIP with the exact inverse.
     pub discrete: Option<Discrete>,
     /// The detector's message, for the Lagrangean run continued until its mesh fails.
@@ -115,6 +119,7 @@ pub fn run(case: &Case, progress: bool) -> Result<CaseResult, StudyError> {
         Purpose::Table { row } => {
             r.enstrophy = column("enstrophy")?;
             r.e_kin = column("e_kin")?;
+            r.mode = run.snapshots.iter().map(|s| (s.t, mode_enstrophy(s))).collect();
             if case.variant != Variant::Lag {
                 r.discrete = Some(discrete(case, &run, row, t.len())?);
             }
@@ -156,16 +161,44 @@ fn discrete(case: &Case, run: &Run, row: usize, samples: usize) -> Result<Discre
     let model = RtModel::new(&cfg, variant);
     let steps = samples.saturating_sub(1);
     let upwind = (variant == theory::Variant::Ppm).then(|| UpwindReplay::new(&cfg, HARMONICS));
-    let replay_of = |start: &State| -> Vec<f64> {
+    // (total, mode m = 1) enstrophy of the perfect run.
+    let replay_of = |start: &State| -> (Vec<f64>, Vec<f64>) {
         match &upwind {
-            Some(u) => u.replay(start, steps).into_iter().map(|p| p.1).collect(),
-            None => model.replay(start, steps).into_iter().map(|p| p.1).collect(),
+            Some(u) => u.replay(start, steps).into_iter().map(|p| (p.1, p.2)).unzip(),
+            None => model.replay(start, steps).into_iter().map(|p| (p.1, p.1)).unzip(),
         }
     };
-    let replay = replay_of(&model.velocity_start(&cfg, case.amplitude));
+    let (replay, replay_mode) = replay_of(&model.velocity_start(&cfg, case.amplitude));
     let replay_displacement =
-        if row < 2 && case.nx == NX { replay_of(&model.displacement_start(&cfg, case.amplitude)) } else { Vec::new() };
-    Ok(Discrete { rate: model.fastest().rate / (cfg.k() * cfg.gravity).sqrt(), replay, replay_displacement })
+        if row < 2 && case.nx == NX { replay_of(&model.displacement_start(&cfg, case.amplitude)).0 } else { Vec::new() };
+    Ok(Discrete { rate: model.fastest().rate / (cfg.k() * cfg.gravity).sqrt(), replay, replay_mode, replay_displacement })
+}
+
+/// Enstrophy of the mode m = 1 across y (one wavelength): with the cell vorticity w(i, j)
+/// (i along x, j along y) and its amplitude W_i = (2 / ny) sum_j w(i, j) e^{-2 pi i j / ny}
+/// in cell row i, (ny / 2) sum_i V_i |W_i|^2 (the whole enstrophy sum_c V_c w_c^2 for a pure
+/// mode; the discrete theory's normalisation).
+fn mode_enstrophy(s: &Snapshot) -> f64 {
+    let m = &s.mesh;
+    let (nx, ny) = (m.topo.nx(), m.topo.ny());
+    let area = |c: usize| {
+        let p = m.corners(c);
+        0.5 * (0..4).map(|k| p[k][0] * p[(k + 1) % 4][1] - p[(k + 1) % 4][0] * p[k][1]).sum::<f64>()
+    };
+    (0..nx)
+        .map(|i| {
+            let (mut re, mut im, mut volume) = (0.0, 0.0, 0.0);
+            for j in 0..ny {
+                let c = m.topo.cell(i, j);
+                let phase = 2.0 * std::f64::consts::PI * j as f64 / ny as f64;
+                re += s.vorticity[c] * phase.cos();
+                im -= s.vorticity[c] * phase.sin();
+                volume += area(c);
+            }
+            let scale = 2.0 / ny as f64;
+            0.5 * ny as f64 * (volume / ny as f64) * scale * scale * (re * re + im * im)
+        })
+        .sum()
 }
 
 /// The frame of a snapshot.
