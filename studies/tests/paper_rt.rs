@@ -74,6 +74,12 @@ fn rt_quick_table1_against_the_discrete_theory_and_energy() {
         // follows the run to about 10% in rows 3-4.)
         assert!(g.abs() < 0.04 && (g - perfect).abs() < 0.005, "PPM row {r}: run {g}, perfect run {perfect}");
     }
+    // The lumped inverse's spurious growth does not depend on dt (SPEC 4): FLIP's discrete
+    // theory of row 3 changes by less than 1% over dt = 0.1 .. 0.0125 (Eq. 28's diffusivity
+    // dx^2 / (16 dt) would change eightfold).
+    let by_dt: Vec<f64> = s["resistivity"]["lumped_rate_by_dt"].as_array().expect("by dt").iter().map(|p| num(&p[1])).collect();
+    let (lo, hi) = by_dt.iter().fold((f64::INFINITY, 0.0f64), |(a, b), &g| (a.min(g), b.max(g)));
+    assert!(by_dt.len() == 4 && hi / lo - 1.0 < 0.01, "FLIP row 3 against dt: {by_dt:?}");
     let factor = num(&s["row2_over_row4_flip"]);
     assert!(factor > 2.5, "row 2 / row 4 = {factor}");
     // table1.csv has the columns.

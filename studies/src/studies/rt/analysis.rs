@@ -164,6 +164,9 @@ pub struct Resistivity {
     /// Eq. 29 with the Alfven Courant number, and Eq. 28's diffusivity dx^2 / (16 dt).
     pub eq29_16c_alfven: f64,
     pub eq28_eta: f64,
+    /// FLIP's discrete theory of row 3 at 30 x 15 against the time step (dt, rate): the
+    /// lumped inverse's spurious growth does not scale like Eq. 28's dx^2 / (16 dt).
+    pub lumped_rate_by_dt: Vec<(f64, f64)>,
 }
 
 /// The energy error (E_tot - E_tot(0)) / (E_mag - E_mag(0)) of the figure runs.
@@ -504,6 +507,13 @@ fn resistivity(cases: &Cases, options: &crate::study::Options) -> Resistivity {
         grid_rm_equivalent_exact: grid_rm(eta_equivalent_flip_exact),
         eq29_16c_alfven: 16.0 * alfven * FIG_DT / dy,
         eq28_eta: dy * dy / (16.0 * FIG_DT),
+        lumped_rate_by_dt: [0.1, 0.05, 0.025, 0.0125]
+            .iter()
+            .map(|&dt| {
+                let cfg = crate::theory::RtConfig { dt, ..crate::theory::RtConfig::paper(NX, NX / 2, ROWS[2]) };
+                (dt, crate::theory::rt_discrete_rate(&cfg, crate::theory::Variant::Flip))
+            })
+            .collect(),
         flip,
         ppm,
         flip_exact,

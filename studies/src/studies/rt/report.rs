@@ -381,7 +381,10 @@ fn resistivity(f: &Findings) -> String {
          amplitude, so it cannot enter). A more direct measure of the lumped inverse's resistivity: the eta at which FLIP with the \
          exact inverse grows as fast as the lumped FLIP at eta = 0: eta = {} (Rm {}, grid Rm {}). PPM needs eta = {} to reach the \
          lumped FLIP rate (its smeared density jump lowers its rates throughout). For comparison Eq. 29 with the Alfven Courant \
-         number of these runs gives 16 C = {:.2}, and the diffusivity of Eq. 28, dx^2/(16 dt), is {:.3}.\n\n",
+         number of these runs gives 16 C = {:.2}, and the diffusivity of Eq. 28, dx^2/(16 dt), is {:.3}; neither describes this \
+         algorithm: the lumped inverse smooths the increment dt dM/dt with c_B = 1/4 (quadratic splines), a weakening of the \
+         tension that does not depend on dt. FLIP's discrete theory of the 0.60 row at 30 x 15 against dt: {} (Eq. 28's \
+         diffusivity would change eightfold over this range).\n\n",
         SCAN.amplitude,
         SCAN.fixed[0],
         SCAN.fixed[1],
@@ -397,6 +400,7 @@ fn resistivity(f: &Findings) -> String {
         eta_txt(s.eta_equivalent_ppm),
         s.eq29_16c_alfven,
         s.eq28_eta,
+        s.lumped_rate_by_dt.iter().map(|(dt, g)| format!("{g:.4} at dt = {dt}")).collect::<Vec<_>>().join(", "),
     )
 }
 
