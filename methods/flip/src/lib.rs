@@ -407,14 +407,22 @@ impl Backend for Flip {
         if field {
             self.magnetic_energy(grid, -1.0);
         }
-        self.internal_energy(ctx, grid);
+        if field {
+            // The internal energy and N_c = sum_p S_pc (Eq. 24) in one scatter: each sum keeps
+            // its own order, so the bits equal those of two passes.
+            let p = &self.particles;
+            let (eint, sums) = (&mut grid.eint, &mut self.weight_sum);
+            gather_cells(mesh, &self.weights, &self.index, |k| [p.mass[k] * p.eint[k], 1.0], [eint, sums], &mut self.transfer);
+            for c in 0..grid.cmass.len() {
+                grid.eint[c] /= grid.cmass[c];
+            }
+        } else {
+            self.internal_energy(ctx, grid);
+        }
         let negative = self.particles.eint.par_iter().filter(|e| **e < 0.0).count();
         self.negative_now = negative;
         self.negative_max = self.negative_max.max(negative);
         self.negative_events += negative;
-        if field {
-            gather_cells(mesh, &self.weights, &self.index, |_| [1.0], [&mut self.weight_sum], &mut self.transfer);
-        }
         Ok(())
     }
 
