@@ -343,6 +343,23 @@ impl Prepared<'_> {
         self.plot.series.iter().any(|s| s.kind == Kind::Stopped)
     }
 
+    /// The x coordinate. Plotters anchors a tick label at its centre, also when turned upright, so
+    /// an upright case name would reach as far into the plot as below the axis; each name is
+    /// led by no-break spaces (kept by SVG, unlike plain ones) as wide as itself, which put the
+    /// visible half entirely below the axis.
+    fn x_coord(&self) -> Coord {
+        let mut x = self.x.clone();
+        if let (Some(_), Some(names)) = (rotated_names(&self.x), x.names.as_mut()) {
+            let font = FontDesc::new(FontFamily::Name(FONT), f64::from(TICK_FONT), FontStyle::Normal);
+            let blank = text_size("\u{a0}", &font).0.max(1);
+            for name in names.iter_mut() {
+                let lead = text_size(name, &font).0.div_ceil(blank) as usize;
+                *name = format!("{}{name}", "\u{a0}".repeat(lead));
+            }
+        }
+        x.coord(X_LABELS)
+    }
+
     fn draw_chart<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>) -> DrawResult<(), DB> {
         let top = if self.has_stopped() { 2 } else { MARGIN };
         let mut chart = ChartBuilder::on(area)
@@ -352,7 +369,7 @@ impl Prepared<'_> {
             .margin_bottom(4)
             .x_label_area_size(self.x_area)
             .y_label_area_size(Y_LABEL_AREA)
-            .build_cartesian_2d(self.x.coord(X_LABELS), self.y.coord(Y_LABELS))?;
+            .build_cartesian_2d(self.x_coord(), self.y.coord(Y_LABELS))?;
         let tick_font = (FONT, TICK_FONT).into_font();
         let x_ticks = match rotated_names(&self.x) {
             Some(_) => tick_font.clone().transform(FontTransform::Rotate90),
