@@ -1,7 +1,8 @@
 //! The diffusion figures: grid Rm against C per mesh, c_B against C, eta_num against U, the
 //! resistive ladder, the RT doubling grid Rm and the RT growth rates against C. A value below
 //! twice its standard error is not drawn as a point: its two-sigma bound is, as a marker of
-//! its own legend entry (a triangle up for a lower bound, down for an upper one); runs that stopped are marked in the strip above the plot.
+//! its own legend entry (a triangle up for a lower bound, down for an upper one, or a cross for
+//! an upper bound on the finer mesh of eta_num's figure); runs that stopped are marked in the strip above the plot.
 
 use super::analysis::Findings;
 use super::plan::{Method, ATWOOD, K, LADDER_U, METHODS, PAPER_ROW4, ROW3, ROW4};
@@ -96,6 +97,8 @@ fn eta_num_vs_flow(f: &Findings) -> Figure {
     let mut series = Columns::new();
     for sw in &f.wave.sweep {
         let style = if sw.n == f.plan.meshes[0] { Dash::Dashed } else { Dash::Solid };
+        // Upper bounds: a triangle down on the coarsest mesh, a cross on the others.
+        let bound_marker = if sw.n == f.plan.meshes[0] { Marker::InvertedTriangle } else { Marker::Cross };
         let label = format!("{} {} cells", sw.method.name(), sw.n);
         let sig = |r: &&super::analysis::WaveRun| r.eta_num_est().significant();
         let pts = sw.runs.iter().map(|r| (r.wave.u, if sig(&r) { r.eta_num } else { f64::NAN })).collect();
@@ -104,7 +107,7 @@ fn eta_num_vs_flow(f: &Findings) -> Figure {
         if !bounds.is_empty() {
             series.push((
                 format!("{}_n{}_upper_bound", sw.method.key(), sw.n),
-                Series::points(format!("{label}: upper bound (< 2 se)"), bounds).marker(Marker::InvertedTriangle).color(sw.method.color()),
+                Series::points(format!("{label}: upper bound (< 2 se)"), bounds).marker(bound_marker).color(sw.method.color()),
             ));
         }
         series.push((format!("{}_n{}", sw.method.key(), sw.n), Series::new(label, pts).dash(style).color(sw.method.color())));
