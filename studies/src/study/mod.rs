@@ -1,6 +1,6 @@
 //! The study framework. A study is five parts in its own folder `studies/src/studies/NAME/`:
 //!
-//! | part | file | does | signature (in the study's `mod.rs`, `impl Study`) |
+//! | part | file | does | signature (a function of that file, named after the part) |
 //! |---|---|---|---|
 //! | plan | `plan.rs` | the typed cases of the options, each with a stable id | `plan(&Options) -> Vec<Case>` |
 //! | run | `run.rs` | one case -> a typed, serialisable result (no files) | `run(&Case, progress) -> Result<Result, StudyError>` |
@@ -32,8 +32,9 @@
 //! with their band), [`Claim`] and [`claims_table`], [`run_case`] (the one place a case meets
 //! `Simulation`), [`StudyError`] (input: exit 2; numerical trouble: exit 1).
 //!
-//! A new study: a folder with the five files, `impl Study for X` in its `mod.rs` calling them,
-//! and one line `&Typed(name::X)` in `studies::STUDIES`. `contact` is the worked example.
+//! A new study: a folder with the five files, [`five_part_study!`] in its `mod.rs` (the name,
+//! the title, whether `reproduce` runs it and, for a timed study, its [`Timing`]), and one line
+//! `&Typed(name::X)` in `studies::STUDIES`. `contact` is the worked example.
 
 mod claims;
 mod driver;
@@ -56,6 +57,58 @@ pub use sampled::{log_crossing, trapezoid};
 pub use simulate::{run_case, scenes_dir, CaseSpec, Run, Snapshot};
 pub use store::{Cost, Done};
 pub use table::Table;
+
+/// `impl Study` for a study whose folder has the five parts as `plan::plan`, `run::run`,
+/// `analysis::analyse`, `figures::figures` and `report::report`, with `Case`, `CaseResult` and
+/// `Findings` in scope of the invoking `mod.rs`; `timing` is [`Timing::Shared`] unless given.
+#[macro_export]
+macro_rules! five_part_study {
+    ($study:ident, name: $name:literal, title: $title:literal, paper: $paper:literal $(, timing: $timing:expr)? $(,)?) => {
+        impl $crate::study::Study for $study {
+            type Case = Case;
+            type Result = CaseResult;
+            type Findings = Findings;
+
+            fn name(&self) -> &'static str {
+                $name
+            }
+
+            fn title(&self) -> &'static str {
+                $title
+            }
+
+            fn paper(&self) -> bool {
+                $paper
+            }
+
+            fn plan(&self, options: &$crate::study::Options) -> Vec<Case> {
+                plan::plan(options)
+            }
+
+            $(
+                fn timing(&self) -> $crate::study::Timing {
+                    $timing
+                }
+            )?
+
+            fn run(&self, case: &Case, progress: bool) -> Result<CaseResult, $crate::study::StudyError> {
+                run::run(case, progress)
+            }
+
+            fn analyse(&self, done: &[$crate::study::Done<Case, CaseResult>]) -> Findings {
+                analysis::analyse(done)
+            }
+
+            fn figures(&self, findings: &Findings) -> Vec<$crate::study::Figure> {
+                figures::figures(findings)
+            }
+
+            fn report(&self, findings: &Findings) -> $crate::study::Section {
+                report::report(findings)
+            }
+        }
+    };
+}
 
 use serde::de::DeserializeOwned;
 use serde::Serialize;

@@ -18,45 +18,12 @@ pub use analysis::{Findings, Measure, MethodFindings, Readings};
 pub use plan::{Case, Method};
 pub use run::CaseResult;
 
-use crate::study::{Done, Figure, Options, Section, Study, StudyError};
-
 /// The contact study.
 pub struct Contact;
 
-impl Study for Contact {
-    type Case = Case;
-    type Result = CaseResult;
-    type Findings = Findings;
-
-    fn name(&self) -> &'static str {
-        "contact"
-    }
-
-    fn title(&self) -> &'static str {
-        "Magnetic contact discontinuity (Sec. IV.A, Figs. 1-4)"
-    }
-
-    fn paper(&self) -> bool {
-        true
-    }
-
-    fn plan(&self, options: &Options) -> Vec<Case> {
-        plan::plan(options)
-    }
-
-    fn run(&self, case: &Case, progress: bool) -> Result<CaseResult, StudyError> {
-        run::run(case, progress)
-    }
-
-    fn analyse(&self, done: &[Done<Case, CaseResult>]) -> Findings {
-        analysis::analyse(done)
-    }
-
-    fn figures(&self, findings: &Findings) -> Vec<Figure> {
-        figures::figures(findings)
-    }
-
-    fn report(&self, findings: &Findings) -> Section {
-        report::report(findings)
-    }
-}
+crate::five_part_study!(
+    Contact,
+    name: "contact",
+    title: "Magnetic contact discontinuity (Sec. IV.A, Figs. 1-4)",
+    paper: true,
+);

@@ -31,45 +31,12 @@ pub use analysis::Findings;
 pub use plan::{Case, Method};
 pub use run::CaseResult;
 
-use crate::study::{Done, Figure, Options, Section, Study, StudyError};
-
 /// The diffusion study.
 pub struct Diffusion;
 
-impl Study for Diffusion {
-    type Case = Case;
-    type Result = CaseResult;
-    type Findings = Findings;
-
-    fn name(&self) -> &'static str {
-        "diffusion"
-    }
-
-    fn title(&self) -> &'static str {
-        "Effective magnetic Reynolds number against the Courant number (Eqs. 26-29, Sec. IV.B, Sec. V)"
-    }
-
-    fn paper(&self) -> bool {
-        false
-    }
-
-    fn plan(&self, options: &Options) -> Vec<Case> {
-        plan::plan(options)
-    }
-
-    fn run(&self, case: &Case, progress: bool) -> Result<CaseResult, StudyError> {
-        run::run(case, progress)
-    }
-
-    fn analyse(&self, done: &[Done<Case, CaseResult>]) -> Findings {
-        analysis::analyse(done)
-    }
-
-    fn figures(&self, findings: &Findings) -> Vec<Figure> {
-        figures::figures(findings)
-    }
-
-    fn report(&self, findings: &Findings) -> Section {
-        report::report(findings)
-    }
-}
+crate::five_part_study!(
+    Diffusion,
+    name: "diffusion",
+    title: "Effective magnetic Reynolds number against the Courant number (Eqs. 26-29, Sec. IV.B, Sec. V)",
+    paper: false,
+);

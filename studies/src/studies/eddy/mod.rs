@@ -26,48 +26,14 @@ pub use analysis::{Findings, FrameStats, Ladder};
 pub use plan::{Case, Method, Role};
 pub use run::CaseResult;
 
-use crate::study::{Done, Figure, Options, Section, Study, StudyError, Timing};
+use crate::study::Timing;
 
 pub struct Eddy;
 
-impl Study for Eddy {
-    type Case = Case;
-    type Result = CaseResult;
-    type Findings = Findings;
-
-    fn name(&self) -> &'static str {
-        "eddy"
-    }
-
-    fn title(&self) -> &'static str {
-        "Confined eddy: Galilean invariance, Ohmic heating and accuracy per grid point (Sec. IV.C, V; Figs. 9-19)"
-    }
-
-    fn paper(&self) -> bool {
-        true
-    }
-
-    fn plan(&self, options: &Options) -> Vec<Case> {
-        plan::plan(options)
-    }
-
-    fn timing(&self) -> Timing {
-        Timing::Alone { repeat_until_s: 0.0, max_repeats: 1 }
-    }
-
-    fn run(&self, case: &Case, progress: bool) -> Result<CaseResult, StudyError> {
-        run::run(case, progress)
-    }
-
-    fn analyse(&self, done: &[Done<Case, CaseResult>]) -> Findings {
-        analysis::analyse(done)
-    }
-
-    fn figures(&self, findings: &Findings) -> Vec<Figure> {
-        figures::figures(findings)
-    }
-
-    fn report(&self, findings: &Findings) -> Section {
-        report::report(findings)
-    }
-}
+crate::five_part_study!(
+    Eddy,
+    name: "eddy",
+    title: "Confined eddy: Galilean invariance, Ohmic heating and accuracy per grid point (Sec. IV.C, V; Figs. 9-19)",
+    paper: true,
+    timing: Timing::Alone { repeat_until_s: 0.0, max_repeats: 1 },
+);

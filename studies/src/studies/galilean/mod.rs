@@ -25,45 +25,12 @@ pub use analysis::{EddyFinding, Findings, LoopFinding, Sweep};
 pub use plan::{Case, EddySweep, LoopRun, Method, Sizes};
 pub use run::{CaseResult, EddyRow, LoopResult, SweepResult};
 
-use crate::study::{Done, Figure, Options, Section, Study, StudyError};
-
 /// The Galilean-invariance study.
 pub struct Galilean;
 
-impl Study for Galilean {
-    type Case = Case;
-    type Result = CaseResult;
-    type Findings = Findings;
-
-    fn name(&self) -> &'static str {
-        "galilean"
-    }
-
-    fn title(&self) -> &'static str {
-        "Galilean invariance: frame-velocity sweep of the eddy and the field loop"
-    }
-
-    fn paper(&self) -> bool {
-        false
-    }
-
-    fn plan(&self, options: &Options) -> Vec<Case> {
-        plan::plan(options)
-    }
-
-    fn run(&self, case: &Case, progress: bool) -> Result<CaseResult, StudyError> {
-        run::run(case, progress)
-    }
-
-    fn analyse(&self, done: &[Done<Case, CaseResult>]) -> Findings {
-        analysis::analyse(done)
-    }
-
-    fn figures(&self, findings: &Findings) -> Vec<Figure> {
-        figures::figures(findings)
-    }
-
-    fn report(&self, findings: &Findings) -> Section {
-        report::report(findings)
-    }
-}
+crate::five_part_study!(
+    Galilean,
+    name: "galilean",
+    title: "Galilean invariance: frame-velocity sweep of the eddy and the field loop",
+    paper: false,
+);

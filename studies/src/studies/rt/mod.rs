@@ -22,45 +22,12 @@ pub use analysis::{Findings, Fit, Resolution, TableRow};
 pub use plan::{Case, Purpose, Variant};
 pub use run::{CaseResult, Frame};
 
-use crate::study::{Done, Figure, Options, Section, Study, StudyError};
-
 /// The rt study.
 pub struct Rt;
 
-impl Study for Rt {
-    type Case = Case;
-    type Result = CaseResult;
-    type Findings = Findings;
-
-    fn name(&self) -> &'static str {
-        "rt"
-    }
-
-    fn title(&self) -> &'static str {
-        "Magnetic Rayleigh-Taylor instability (Sec. IV.B, Table I, Figs. 5-8)"
-    }
-
-    fn paper(&self) -> bool {
-        true
-    }
-
-    fn plan(&self, options: &Options) -> Vec<Case> {
-        plan::plan(options)
-    }
-
-    fn run(&self, case: &Case, progress: bool) -> Result<CaseResult, StudyError> {
-        run::run(case, progress)
-    }
-
-    fn analyse(&self, done: &[Done<Case, CaseResult>]) -> Findings {
-        analysis::analyse(done)
-    }
-
-    fn figures(&self, findings: &Findings) -> Vec<Figure> {
-        figures::figures(findings)
-    }
-
-    fn report(&self, findings: &Findings) -> Section {
-        report::report(findings)
-    }
-}
+crate::five_part_study!(
+    Rt,
+    name: "rt",
+    title: "Magnetic Rayleigh-Taylor instability (Sec. IV.B, Table I, Figs. 5-8)",
+    paper: true,
+);

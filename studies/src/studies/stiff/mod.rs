@@ -17,45 +17,12 @@ pub use analysis::{Findings, Row};
 pub use plan::{Case, Family, Method};
 pub use run::CaseResult;
 
-use crate::study::{Done, Figure, Options, Section, Study, StudyError};
-
 /// The stiff-case study.
 pub struct Stiff;
 
-impl Study for Stiff {
-    type Case = Case;
-    type Result = CaseResult;
-    type Findings = Findings;
-
-    fn name(&self) -> &'static str {
-        "stiff"
-    }
-
-    fn title(&self) -> &'static str {
-        "Stiff and extreme cases: a stability map of FLIP and PPM"
-    }
-
-    fn paper(&self) -> bool {
-        false
-    }
-
-    fn plan(&self, options: &Options) -> Vec<Case> {
-        plan::plan(options)
-    }
-
-    fn run(&self, case: &Case, progress: bool) -> Result<CaseResult, StudyError> {
-        run::run(case, progress)
-    }
-
-    fn analyse(&self, done: &[Done<Case, CaseResult>]) -> Findings {
-        analysis::analyse(done)
-    }
-
-    fn figures(&self, findings: &Findings) -> Vec<Figure> {
-        figures::figures(findings)
-    }
-
-    fn report(&self, findings: &Findings) -> Section {
-        report::report(findings)
-    }
-}
+crate::five_part_study!(
+    Stiff,
+    name: "stiff",
+    title: "Stiff and extreme cases: a stability map of FLIP and PPM",
+    paper: false,
+);

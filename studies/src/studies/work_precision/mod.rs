@@ -33,7 +33,7 @@ pub use measures::{Band, Measure};
 pub use plan::{Case, Method, Problem};
 pub use run::{CaseResult, Measured};
 
-use crate::study::{Done, Figure, Options, Section, Study, StudyError, Timing};
+use crate::study::Timing;
 
 /// A case is run again while its runs took less than this in all (s) ...
 pub const REPEAT_UNTIL_S: f64 = 2.0;
@@ -43,44 +43,10 @@ pub const MAX_REPEATS: usize = 5;
 /// The work-precision study.
 pub struct WorkPrecision;
 
-impl Study for WorkPrecision {
-    type Case = Case;
-    type Result = CaseResult;
-    type Findings = Findings;
-
-    fn name(&self) -> &'static str {
-        "work-precision"
-    }
-
-    fn title(&self) -> &'static str {
-        "Work-precision: error against wall time, FLIP (three inverses) and PPM"
-    }
-
-    fn paper(&self) -> bool {
-        false
-    }
-
-    fn plan(&self, options: &Options) -> Vec<Case> {
-        plan::plan(options)
-    }
-
-    fn timing(&self) -> Timing {
-        Timing::Alone { repeat_until_s: REPEAT_UNTIL_S, max_repeats: MAX_REPEATS }
-    }
-
-    fn run(&self, case: &Case, progress: bool) -> Result<CaseResult, StudyError> {
-        run::run(case, progress)
-    }
-
-    fn analyse(&self, done: &[Done<Case, CaseResult>]) -> Findings {
-        analysis::analyse(done)
-    }
-
-    fn figures(&self, findings: &Findings) -> Vec<Figure> {
-        figures::figures(findings)
-    }
-
-    fn report(&self, findings: &Findings) -> Section {
-        report::report(findings)
-    }
-}
+crate::five_part_study!(
+    WorkPrecision,
+    name: "work-precision",
+    title: "Work-precision: error against wall time, FLIP (three inverses) and PPM",
+    paper: false,
+    timing: Timing::Alone { repeat_until_s: REPEAT_UNTIL_S, max_repeats: MAX_REPEATS },
+);
