@@ -10,7 +10,9 @@
 //!
 //! The framework ([`Typed`]) does all I/O and every mode of `flipmhd study NAME`:
 //! - each finished case is written to `<out>/cases/<id>.json` with the case beside its result
-//!   and its [`Cost`]; a stored result is used only when its case equals the planned one;
+//!   and its [`Cost`] (a non-finite number as the string "NaN", "Infinity" or "-Infinity",
+//!   which serde_json would write as an unreadable `null`); a stored result is used only when
+//!   its case equals the planned one;
 //!   cases run in parallel, or one at a time (short ones repeated) for a study whose subject
 //!   is run time ([`Study::timing`], [`Timing::Alone`]);
 //! - `study NAME` runs every case (in parallel), stores it, then renders from the stored
@@ -42,6 +44,7 @@ mod error;
 mod figure;
 pub mod fit;
 pub mod format;
+mod record_json;
 pub mod sampled;
 mod simulate;
 mod store;

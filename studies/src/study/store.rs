@@ -49,22 +49,24 @@ pub fn record_path(out: &Path, id: &str) -> PathBuf {
 }
 
 /// Write a finished case (atomically: a killed process leaves no half record). The record
-/// has the fields of [`Done`].
+/// has the fields of [`Done`]; a non-finite number is the string "NaN", "Infinity" or
+/// "-Infinity" ([`super::record_json`]: serde_json would write `null` and not read it back).
 pub fn save<C: Serialize, R: Serialize>(out: &Path, id: &str, case: &C, result: &R, cost: Cost) -> std::io::Result<()> {
     std::fs::create_dir_all(out.join("cases"))?;
     let done = Done { id: id.to_string(), case, result, cost };
-    let text = serde_json::to_string(&done).map_err(std::io::Error::other)?;
+    let text = super::record_json::to_string(&done).map_err(std::io::Error::other)?;
     write_atomic(&record_path(out, id), text.as_bytes())
 }
 
 /// The stored record of `planned`, if there is one for this very case: `None` when the file
-/// is absent, does not parse, or holds another case (a stale or quick/full result).
+/// is absent, does not parse, or holds another case (a stale or quick/full result). Non-finite
+/// numbers read back ([`super::record_json`]).
 pub fn load<C, R>(out: &Path, id: &str, planned: &C) -> Option<Done<C, R>>
 where
     C: DeserializeOwned + PartialEq,
     R: DeserializeOwned,
 {
     let text = std::fs::read_to_string(record_path(out, id)).ok()?;
-    let done: Done<C, R> = serde_json::from_str(&text).ok()?;
+    let done: Done<C, R> = super::record_json::from_str(&text).ok()?;
     (done.id == id && done.case == *planned).then_some(done)
 }
