@@ -82,6 +82,7 @@ fn work_precision_quick() {
     }
     field_loop_must_show(f);
     oblique_waves(f);
+    fast_wave_time_step(f);
     for file in ["runs.csv", "REPORT.md", "summary.json"] {
         assert!(out.join(file).is_file(), "missing {file}");
     }
@@ -144,4 +145,28 @@ fn oblique_waves(f: &Value) {
         let e = ladder(f, "fast_oblique_rms", method)["error"].as_array().expect("errors").iter().map(num).collect::<Vec<_>>();
         assert!(e.windows(2).all(|w| w[1] < w[0]) && e[0] < 1e-5, "{method}: oblique fast errors {e:?}");
     }
+}
+
+/// The fast wave's time-step check: each method's error on one mesh at the ladder's step, its
+/// half and its quarter. The error is a + b dt within 10% at every step (a time error linear in
+/// dt on top of the mesh's own), with a positive time part; the time-centred pressure
+/// (theta = 1/2) has the smaller error at the ladder's step.
+fn fast_wave_time_step(f: &Value) {
+    let ladders = f["time_step"].as_array().expect("time_step");
+    assert_eq!(ladders.len(), 3, "{ladders:?}");
+    for l in ladders {
+        let dt: Vec<f64> = l["dt"].as_array().unwrap().iter().map(num).collect();
+        let e: Vec<f64> = l["error"].as_array().unwrap().iter().map(num).collect();
+        assert_eq!((dt.len(), e.len()), (3, 3), "{l}");
+        assert!(dt.windows(2).all(|w| (w[1] / w[0] - 0.5).abs() < 1e-12), "{l}: the step halved");
+        assert!(e.windows(2).all(|w| w[1] < w[0]), "{l}: the error falls with dt");
+        let (a, share) = (num(&l["spatial"]), num(&l["time_share"]));
+        let b = share * e[0] / dt[0];
+        assert!(share > 0.0 && share <= 1.0 && a >= 0.0, "{l}");
+        for (d, e) in dt.iter().zip(&e) {
+            assert!(((a + b * d) / e - 1.0).abs() < 0.1, "{l}: a + b dt = {} against {e}", a + b * d);
+        }
+    }
+    let at_step = |theta: f64| num(&ladders.iter().find(|l| l["method"] == "ppm" && num(&l["theta"]) == theta).unwrap()["error"][0]);
+    assert!(at_step(0.5) < at_step(1.0), "theta 1/2 {} against theta 1 {}", at_step(0.5), at_step(1.0));
 }

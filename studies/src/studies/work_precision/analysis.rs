@@ -5,7 +5,7 @@
 //! differs from run to run, and findings are compared bit for bit.
 
 use super::measures::{Band, Measure, MEASURES};
-use super::plan::{ladder, Case, Method, Problem, PROBLEMS, RT_ATWOOD, RT_FIELD};
+use super::plan::{ladder, time_step_check, Case, Method, Problem, TimeStep, PROBLEMS, RT_ATWOOD, RT_FIELD, RUNG_TIME_STEP};
 use super::run::CaseResult;
 use crate::study::{fit, Cost, Done};
 use flipmhd::scene::generators::rt_growth_rate;
@@ -17,6 +17,9 @@ pub struct Rung {
     pub problem: Problem,
     pub method: Method,
     pub n: usize,
+    /// A time-step variant's step and theta (absent on a ladder's rung).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub time_step: Option<TimeStep>,
     #[serde(flatten)]
     pub result: CaseResult,
     /// Wall time and CPU time of the run (not serialised: cost, not a finding).
@@ -248,11 +251,34 @@ impl ProblemFindings {
     }
 }
 
+/// The fast wave's error against the time step on one mesh, for one method and theta.
+#[derive(Clone, Debug, Serialize)]
+pub struct TimeStepLadder {
+    pub method: Method,
+    pub theta: f64,
+    pub nx: usize,
+    pub ny: usize,
+    /// The largest time step of each run, coarse to fine.
+    pub dt: Vec<f64>,
+    pub error: Vec<f64>,
+    /// Least-squares slope of log error against log dt, with its standard error.
+    pub order_dt: f64,
+    pub order_dt_se: f64,
+    /// The error as a + b dt (least squares): a, the error left as dt -> 0 on this mesh (its
+    /// spatial part), with its standard error ...
+    pub spatial: f64,
+    pub spatial_se: f64,
+    /// ... and b dt over the error at the ladder's own step (the time part's share there).
+    pub time_share: f64,
+}
+
 /// What the study found.
 #[derive(Clone, Debug, Serialize)]
 pub struct Findings {
     pub quick: bool,
     pub problems: Vec<ProblemFindings>,
+    /// The fast wave's time-step check.
+    pub time_step: Vec<TimeStepLadder>,
     /// Chandrasekhar's rate for the RT row used, continuum k.
     pub rt_theory_k: f64,
 }
@@ -266,12 +292,59 @@ impl Findings {
 /// The findings of every planned case.
 pub fn analyse(done: &[Done<Case, CaseResult>]) -> Findings {
     let quick = done.first().is_some_and(|d| d.case.quick);
-    let rungs: Vec<Rung> = done
+    let all: Vec<Rung> = done
         .iter()
-        .map(|d| Rung { problem: d.case.problem, method: d.case.method, n: d.case.n, result: d.result.clone(), cost: d.cost })
+        .map(|d| Rung {
+            problem: d.case.problem,
+            method: d.case.method,
+            n: d.case.n,
+            time_step: d.case.time_step,
+            result: d.result.clone(),
+            cost: d.cost,
+        })
         .collect();
+    let rungs: Vec<Rung> = all.iter().filter(|r| r.time_step.is_none()).cloned().collect();
     let problems = PROBLEMS.iter().map(|&p| problem(p, quick, &rungs)).collect();
-    Findings { quick, problems, rt_theory_k: rt_growth_rate(RT_ATWOOD, RT_FIELD, None) }
+    Findings { quick, problems, time_step: time_step_ladders(quick, &all), rt_theory_k: rt_growth_rate(RT_ATWOOD, RT_FIELD, None) }
+}
+
+/// The fast wave's error against the time step: per (method, theta) of the check, its runs
+/// on the check's mesh (a ladder's rung is the theta-1, unrefined point), coarse step first.
+fn time_step_ladders(quick: bool, all: &[Rung]) -> Vec<TimeStepLadder> {
+    let (n, variants, refinements) = time_step_check(quick);
+    variants
+        .into_iter()
+        .filter_map(|(method, theta)| {
+            let runs: Vec<&Rung> = refinements
+                .iter()
+                .filter_map(|&refine| {
+                    let t = TimeStep { refine, theta };
+                    all.iter().find(|r| {
+                        r.problem == Problem::FastOblique && r.method == method && r.n == n && r.time_step.unwrap_or(RUNG_TIME_STEP) == t
+                    })
+                })
+                .collect();
+            let first = runs.first()?;
+            let dt: Vec<f64> = runs.iter().map(|r| r.result.dt_max).collect();
+            let error: Vec<f64> = runs.iter().map(|r| r.error(Measure::FastObliqueRms)).collect();
+            let points: Vec<(f64, f64)> = dt.iter().map(|d| d.ln()).zip(error.iter().copied()).collect();
+            let line = fit::log_line(&points, f64::NEG_INFINITY, f64::INFINITY);
+            let linear = fit::line(&dt.iter().copied().zip(error.iter().copied()).collect::<Vec<_>>());
+            Some(TimeStepLadder {
+                method,
+                theta,
+                nx: first.result.nx,
+                ny: first.result.ny,
+                order_dt: line.map_or(f64::NAN, |l| l.slope),
+                order_dt_se: line.map_or(f64::NAN, |l| l.slope_se),
+                spatial: linear.map_or(f64::NAN, |l| l.intercept),
+                spatial_se: linear.map_or(f64::NAN, |l| l.intercept_se),
+                time_share: linear.map_or(f64::NAN, |l| l.slope * dt[0] / error[0]),
+                dt,
+                error,
+            })
+        })
+        .collect()
 }
 
 fn problem(problem: Problem, quick: bool, all: &[Rung]) -> ProblemFindings {

@@ -6,7 +6,10 @@
 //!   against the translated initial loop),
 //! - the magnetic contact discontinuity (L1 error of the B_z profile after two transits against
 //!   the exact sharp profile, and against the run's own initial grid profile),
-//! - the magnetic Rayleigh-Taylor growth rate against Chandrasekhar's gamma^2/(kg) = A_t - (kA)^2/(kg).
+//! - the magnetic Rayleigh-Taylor growth rate against Chandrasekhar's gamma^2/(kg) = A_t - (kA)^2/(kg),
+//! - the oblique 2-D Alfven and fast waves of the Eulerian regression tests, and on one mesh the
+//!   fast wave at the ladder's time step, its half and its quarter (with theta = 1 and 1/2): the
+//!   error split into a time part linear in dt and the part left as dt -> 0.
 //!
 //! Every run of a ladder has the same Courant number: the explicit Alfven limit (and
 //! `method.dt_max = 0.5 dx / A`) for the wave, the material Courant number of the scene for the

@@ -1,6 +1,6 @@
 //! The report's prose per problem: its set-up, the inverse variants and what the numbers show.
 
-use super::analysis::{Findings, ProblemFindings};
+use super::analysis::{Findings, ProblemFindings, TimeStepLadder};
 use super::measures::Measure;
 use super::plan::{Method, Problem, RT_AMPLITUDE, RT_ATWOOD, RT_FIELD, RT_T_END};
 use super::report::sci2;
@@ -97,7 +97,8 @@ fn observations(p: &ProblemFindings, f: &Findings) -> String {
                 .collect();
             format!("Finest rungs: {}.\n\n", pe.join("; "))
         }
-        Problem::AlfvenOblique | Problem::FastOblique => wave_notes(p),
+        Problem::AlfvenOblique => wave_notes(p),
+        Problem::FastOblique => wave_notes(p) + &time_step_notes(f),
         Problem::FieldLoop => loop_notes(p),
         Problem::Contact => contact_notes(p),
         Problem::Rt => {
@@ -144,6 +145,54 @@ fn wave_notes(p: &ProblemFindings) -> String {
         })
         .collect();
     format!("Finest rungs: {}.\n\n", rows.join("; "))
+}
+
+/// The fast wave's error against the time step on one mesh: where its first order in the
+/// resolution ladder comes from.
+fn time_step_notes(f: &Findings) -> String {
+    let Some(first) = f.time_step.first() else { return String::new() };
+    let rows: Vec<String> = f
+        .time_step
+        .iter()
+        .map(|l| {
+            let errors: Vec<String> = l.dt.iter().zip(&l.error).map(|(dt, e)| format!("{} at dt = {dt:.5}", sci2(*e))).collect();
+            format!("{}, theta = {}: {}; order in dt {}", l.method.label(), l.theta, errors.join(", "), measured(l.order_dt, l.order_dt_se))
+        })
+        .collect();
+    // The reading: the time part's share of a rung's error for theta = 1, and the error left
+    // as dt -> 0 (the methods' spatial errors on this mesh).
+    let implicit: Vec<&TimeStepLadder> = f.time_step.iter().filter(|l| l.theta == 1.0).collect();
+    let shares: Vec<String> = implicit
+        .iter()
+        .map(|l| format!("{} {:.0}%, error left as dt -> 0 {}", l.method.label(), 100.0 * l.time_share, measured(l.spatial, l.spatial_se)))
+        .collect();
+    let mostly_time = !implicit.is_empty() && implicit.iter().all(|l| l.time_share > 0.5);
+    let reading = if mostly_time {
+        "more than half of each method's error at the ladder's step is time error, linear in dt: the resolution \
+         ladder's first order is the time error of the shared Lagrangean phase (the ladder cuts the step with the cells, \
+         dt ~ dx), not a property of either transport, and it hides the difference between the transports' spatial errors"
+    } else {
+        "the time error is not the larger part of every method's error at the ladder's step"
+    };
+    let half = f.time_step.iter().find(|l| l.theta == 0.5);
+    let full = half.and_then(|h| implicit.iter().find(|l| l.method == h.method));
+    let theta_text = match (half, full) {
+        (Some(h), Some(i)) => format!(
+            " With theta = 1/2 the error at the ladder's step is {:.2} of theta = 1's ({}).",
+            h.error[0] / i.error[0],
+            h.method.label()
+        ),
+        _ => String::new(),
+    };
+    format!(
+        "Time step (the same {} x {} mesh, the ladder's step halved and quartered; theta is the implicitness of the pressure \
+         in the shared Lagrangean phase, 1 in every scene): {}. Fitting error = a + b dt: the time part b dt at the \
+         ladder's step is {}; {reading}.{theta_text}\n\n",
+        first.nx,
+        first.ny,
+        rows.join("; "),
+        shares.join("; ")
+    )
 }
 
 /// A FLIP or PPM rung's loop energies.

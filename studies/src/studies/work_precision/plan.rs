@@ -143,8 +143,9 @@ impl Problem {
             .map_or_else(Vec::new, |(t0, t1)| (0..=WINDOW_INTERVALS).map(|j| t0 + (t1 - t0) * j as f64 / WINDOW_INTERVALS as f64).collect())
     }
 
-    /// The scene file and overrides of rung n, without the method.
-    fn spec(self, label: String, n: usize) -> CaseSpec {
+    /// The scene file and overrides of rung n, without the method; the oblique waves' time step
+    /// divided by `refine` (1 on a ladder's rung).
+    fn spec(self, label: String, n: usize, refine: u32) -> CaseSpec {
         let (nx, ny) = self.mesh(n);
         let h = 1.0 / n as f64;
         let mut sets = vec![format!("mesh.nx={nx}"), format!("mesh.ny={ny}")];
@@ -162,7 +163,8 @@ impl Problem {
                 // own cap scaled with the cell: the same Courant number on every rung.
                 let (c, file) =
                     if self == Problem::AlfvenOblique { (1.0, "linear_alfven_oblique.toml") } else { (2.0, "linear_fast_oblique.toml") };
-                sets.push(format!("method.dt_max={:?}", 0.5 * (OBLIQUE_BOX[0] / nx as f64).min(OBLIQUE_BOX[1] / ny as f64) / c));
+                let dt = 0.5 * (OBLIQUE_BOX[0] / nx as f64).min(OBLIQUE_BOX[1] / ny as f64) / c;
+                sets.push(format!("method.dt_max={:?}", dt / f64::from(refine)));
                 sets.push("output.snapshots=[]".into());
                 file
             }
@@ -241,7 +243,26 @@ impl Method {
     }
 }
 
-/// One run: a problem on rung n of a method's ladder.
+/// A time-step variant of a rung: the time step divided by `refine`, the pressure's
+/// implicitness `theta` (SPEC 2, step 3; 1 is the scenes' default).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TimeStep {
+    pub refine: u32,
+    pub theta: f64,
+}
+
+/// A ladder's rung as a time-step variant: its own time step, the default theta.
+pub const RUNG_TIME_STEP: TimeStep = TimeStep { refine: 1, theta: 1.0 };
+
+/// The fast wave's time-step check (its resolution ladder converges at first order for both
+/// methods alike): on rung n, each (method, theta) at the time step divided by each
+/// refinement. The ladder's own rung is the (theta 1, refinement 1) point.
+pub fn time_step_check(quick: bool) -> (usize, Vec<(Method, f64)>, [u32; 3]) {
+    (if quick { 32 } else { 64 }, vec![(Method::Flip, 1.0), (Method::Ppm, 1.0), (Method::Ppm, 0.5)], [1, 2, 4])
+}
+
+/// One run: a problem on rung n of a method's ladder, or a time-step variant of a rung.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Case {
@@ -250,12 +271,16 @@ pub struct Case {
     pub n: usize,
     /// The plan the case belongs to (the quick plan's records never pass for the full one's).
     pub quick: bool,
+    /// A time-step variant (absent on a ladder's rung).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub time_step: Option<TimeStep>,
 }
 
 impl StudyCase for Case {
-    /// "alfven_flip_n16", "contact_ppm_n320", "quick_rt_flip_n30".
+    /// "alfven_flip_n16", "contact_ppm_n320", "quick_rt_flip_n30", "fast_oblique_ppm_n64_dt4_theta0.5".
     fn id(&self) -> String {
-        format!("{}{}_{}_n{}", if self.quick { "quick_" } else { "" }, self.problem.key(), self.method.key(), self.n)
+        let variant = self.time_step.map_or(String::new(), |t| format!("_dt{}_theta{}", t.refine, t.theta));
+        format!("{}{}_{}_n{}{variant}", if self.quick { "quick_" } else { "" }, self.problem.key(), self.method.key(), self.n)
     }
 }
 
@@ -263,7 +288,18 @@ impl Case {
     /// The scene file and overrides of this case.
     pub fn spec(&self) -> CaseSpec {
         let label = format!("{} {} n={}", self.problem.key(), self.method.key(), self.n);
-        self.method.sets().iter().fold(self.problem.spec(label, self.n), |spec, s| spec.with(*s))
+        let t = self.time_step.unwrap_or(RUNG_TIME_STEP);
+        let spec = self.method.sets().iter().fold(self.problem.spec(label, self.n, t.refine), |spec, s| spec.with(*s));
+        if self.time_step.is_some() {
+            spec.with(format!("method.theta={:?}", t.theta))
+        } else {
+            spec
+        }
+    }
+
+    /// The case's time step: its variant's, or a rung's own.
+    pub fn time_step(&self) -> TimeStep {
+        self.time_step.unwrap_or(RUNG_TIME_STEP)
     }
 }
 
@@ -306,15 +342,25 @@ pub fn ladder(problem: Problem, quick: bool) -> Vec<(Method, Vec<usize>)> {
 }
 
 /// Every rung of every ladder, problem by problem, method by method, coarse to fine (the
-/// order the legacy study ran them in).
+/// order the legacy study ran them in), then the fast wave's time-step variants.
 pub fn plan(options: &Options) -> Vec<Case> {
     let quick = options.quick;
-    PROBLEMS
-        .iter()
-        .flat_map(|&problem| {
-            ladder(problem, quick).into_iter().flat_map(move |(method, ns)| ns.into_iter().map(move |n| Case { problem, method, n, quick }))
+    let rungs = PROBLEMS.iter().flat_map(|&problem| {
+        ladder(problem, quick)
+            .into_iter()
+            .flat_map(move |(method, ns)| ns.into_iter().map(move |n| Case { problem, method, n, quick, time_step: None }))
+    });
+    let (n, variants, refinements) = time_step_check(quick);
+    let checks = variants.into_iter().flat_map(move |(method, theta)| {
+        refinements.into_iter().map(move |refine| TimeStep { refine, theta }).filter(|t| *t != RUNG_TIME_STEP).map(move |t| Case {
+            problem: Problem::FastOblique,
+            method,
+            n,
+            quick,
+            time_step: Some(t),
         })
-        .collect()
+    });
+    rungs.chain(checks).collect()
 }
 
 #[cfg(test)]
