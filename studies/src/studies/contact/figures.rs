@@ -4,7 +4,7 @@
 use super::analysis::{Curves, Findings};
 use super::plan::{Method, DX, T_END, U0};
 use crate::study::Figure;
-use flipmhd::output::figures::{Axis, Dash, LinePlot, Series};
+use flipmhd::output::figures::{Axis, Dash, LinePlot, Marker, Series};
 
 /// Samples (x, y) of one drawn curve.
 type Curve = Vec<(f64, f64)>;
@@ -110,14 +110,15 @@ fn profiles_two_transits(flip: &Curves, ppm: &Curves) -> Figure {
     )
 }
 
-/// Headline Delta_B(t) of both methods with their one-crossing means.
+/// Headline Delta_B(t) of both methods, every step as a bare line (about a hundred samples a
+/// cell crossing: markers would hide the means), with their one-crossing means.
 fn delta_b(stem: &str, title: &str, [(fd, fm), (pd, pm)]: [(&Curve, &Curve); 2]) -> Figure {
     Figure::line(
         stem,
         time_axes(title, T_END, DB_LABEL),
         vec![
-            ("flip", Series::new("FLIP", fd.clone()).color(0)),
-            ("ppm", Series::new("PPM", pd.clone()).color(1)),
+            ("flip", Series::new("FLIP, every step", fd.clone()).marker(Marker::None).color(0)),
+            ("ppm", Series::new("PPM, every step", pd.clone()).marker(Marker::None).color(1)),
             ("flip_block_mean", Series::new("FLIP, mean over each cell crossing", fm.clone()).dash(Dash::Dashed).color(9)),
             ("ppm_block_mean", Series::new("PPM, mean over each cell crossing", pm.clone()).dash(Dash::Dashed).color(3)),
         ],
