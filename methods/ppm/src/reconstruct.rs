@@ -105,13 +105,114 @@ impl Parabola {
     }
 }
 
+/// The width-only factors of the slope of cell j (CW84 Eq. 1.7): w_j / (w_{j-1} + w_j +
+/// w_{j+1}), (2 w_{j-1} + w_j) / (w_{j+1} + w_j) and (w_j + 2 w_{j+1}) / (w_{j-1} + w_j).
+/// Every quantity reconstructed on the same widths shares them; the slope they give has the
+/// bits of the formula evaluated in one expression.
+#[derive(Clone, Copy, Debug, Default)]
+struct SlopeFactors([f64; 3]);
+
+impl SlopeFactors {
+    #[inline]
+    fn new(w: [f64; 3]) -> SlopeFactors {
+        let [w0, w1, w2] = w;
+        SlopeFactors([w1 / (w0 + w1 + w2), (2.0 * w0 + w1) / (w2 + w1), (w1 + 2.0 * w2) / (w0 + w1)])
+    }
+
+    /// Slope delta a_j of the parabola through the averages of cells j-1, j, j+1 (CW84 Eq. 1.7).
+    #[inline]
+    fn slope(&self, a: [f64; 3]) -> f64 {
+        let [scale, up, down] = self.0;
+        scale * (up * (a[2] - a[1]) + down * (a[1] - a[0]))
+    }
+
+    /// delta_m a_j: the slope limited so that interface values stay between neighbours (CW84 Eq. 1.8).
+    #[inline]
+    fn limited_slope(&self, a: [f64; 3]) -> f64 {
+        let (up, down) = (a[2] - a[1], a[1] - a[0]);
+        if up * down <= 0.0 {
+            return 0.0;
+        }
+        let d = self.slope(a);
+        d.abs().min(2.0 * down.abs()).min(2.0 * up.abs()).copysign(d)
+    }
+}
+
+/// The width-only factors of the interface value between cells j and j+1 (CW84 Eq. 1.6 on
+/// the widths w_{j-1} .. w_{j+2}, or its uniform form Eq. 1.9 where the four are equal).
+#[derive(Clone, Copy, Debug, Default)]
+struct FaceFactors {
+    uniform: bool,
+    /// w_j / (w_j + w_{j+1}).
+    jump: f64,
+    /// 2 w_{j+1} w_j / (w_j + w_{j+1}) (low - high), with low = (w_{j-1} + w_j) / (2 w_j +
+    /// w_{j+1}) and high = (w_{j+2} + w_{j+1}) / (2 w_{j+1} + w_j).
+    cross: f64,
+    /// w_j low and w_{j+1} high.
+    low: f64,
+    high: f64,
+    /// w_{j-1} + w_j + w_{j+1} + w_{j+2}.
+    total: f64,
+}
+
+impl FaceFactors {
+    #[inline]
+    fn new(w: [f64; 4]) -> FaceFactors {
+        if w[0] == w[1] && w[1] == w[2] && w[2] == w[3] {
+            FaceFactors { uniform: true, ..FaceFactors::default() }
+        } else {
+            FaceFactors::general(w)
+        }
+    }
+
+    /// The factors of the general form (Eq. 1.6), whatever the widths.
+    #[inline]
+    fn general(w: [f64; 4]) -> FaceFactors {
+        let [w0, w1, w2, w3] = w;
+        let low = (w0 + w1) / (2.0 * w1 + w2);
+        let high = (w3 + w2) / (2.0 * w2 + w1);
+        FaceFactors {
+            uniform: false,
+            jump: w1 / (w1 + w2),
+            cross: 2.0 * w2 * w1 / (w1 + w2) * (low - high),
+            low: w1 * low,
+            high: w2 * high,
+            total: w0 + w1 + w2 + w3,
+        }
+    }
+
+    /// Interface value a_{j+1/2} from the averages of cells j-1..j+2 and the slopes of cells j
+    /// and j+1 (the bits of Eq. 1.6 evaluated in one expression).
+    #[inline]
+    fn value(&self, a: [f64; 4], slopes: [f64; 2]) -> f64 {
+        if self.uniform {
+            return uniform_interface_value(a, slopes);
+        }
+        let jump = a[2] - a[1];
+        let correction = self.cross * jump - self.low * slopes[1] + self.high * slopes[0];
+        a[1] + self.jump * jump + correction / self.total
+    }
+}
+
 /// Parabolas of one row with the ghost-padded scratch they are built from. Capacity is fixed
 /// at construction; [`Parabolas::build`] never allocates for rows up to that length.
+///
+/// A row is built in two parts: the widths with the width-only factors of Eqs. 1.6-1.7
+/// ([`Parabolas::set_widths`]), then the parabolas of one quantity on them
+/// ([`Parabolas::reconstruct`]); every quantity of a remap sweep with the same widths reuses
+/// the first part. [`Parabolas::build`] does both.
 #[derive(Clone, Debug)]
 pub struct Parabolas {
     ends: [End; 2],
+    /// Whether the widths were set for periodic ends.
+    periodic: bool,
+    /// Interior cell each ghost cell images: the low ghosts -1, -2, then the high ghosts n, n+1.
+    ghost: [usize; 2 * GHOSTS],
     /// Widths, ghost-padded: cell j is at index j + GHOSTS.
     width: Vec<f64>,
+    slope_factors: Vec<SlopeFactors>,
+    /// Factors of the interface value at the low face of cell k, k = 0..=n.
+    face_factors: Vec<FaceFactors>,
     /// Cell averages, ghost-padded.
     mean: Vec<f64>,
     /// Slopes delta a (or delta_m a), ghost-padded; zero in the outermost ghosts.
@@ -127,7 +228,11 @@ impl Parabolas {
         let padded = capacity + 2 * GHOSTS;
         Parabolas {
             ends: [End::Periodic; 2],
+            periodic: true,
+            ghost: [0; 2 * GHOSTS],
             width: Vec::with_capacity(padded),
+            slope_factors: Vec::with_capacity(padded),
+            face_factors: Vec::with_capacity(capacity + 1),
             mean: Vec::with_capacity(padded),
             slope: Vec::with_capacity(padded),
             face: Vec::with_capacity(capacity + 1),
@@ -153,28 +258,6 @@ impl Parabolas {
     /// Reconstruct the row whose cells are given as (width, average) pairs, low to high.
     pub fn build(&mut self, cells: impl IntoIterator<Item = (f64, f64)>, ends: [End; 2], options: Reconstruction) {
         debug_assert_eq!(ends[0] == End::Periodic, ends[1] == End::Periodic, "periodic ends come in pairs");
-        self.ends = ends;
-        self.load(cells);
-        self.compute_slopes(options.monotone);
-        self.compute_faces();
-        let n = self.face.len() - 1;
-        self.cells.clear();
-        for j in 0..n {
-            let p = GHOSTS + j;
-            self.cells.push(Parabola { left: self.face[j], right: self.face[j + 1], mean: self.mean[p] });
-        }
-        if options.contact_steepening {
-            self.steepen_contacts();
-        }
-        if options.monotone {
-            for p in self.cells.iter_mut() {
-                *p = p.monotonized();
-            }
-        }
-    }
-
-    /// Fill the padded width and mean arrays, ghosts included.
-    fn load(&mut self, cells: impl IntoIterator<Item = (f64, f64)>) {
         self.width.clear();
         self.mean.clear();
         self.width.extend(std::iter::repeat_n(0.0, GHOSTS));
@@ -183,50 +266,102 @@ impl Parabolas {
             self.width.push(w);
             self.mean.push(a);
         }
+        self.prepare_widths(ends[0] == End::Periodic);
+        self.reconstruct_loaded(ends, options);
+    }
+
+    /// Set the widths of the row's cells, low to high, for periodic ends or walls, with the
+    /// width-only factors of the reconstruction.
+    pub fn set_widths(&mut self, widths: impl IntoIterator<Item = f64>, periodic: bool) {
+        self.width.clear();
+        self.width.extend(std::iter::repeat_n(0.0, GHOSTS));
+        self.width.extend(widths);
+        self.prepare_widths(periodic);
+    }
+
+    /// Reconstruct one quantity, its cell averages low to high, on the widths last set.
+    pub fn reconstruct(&mut self, means: impl IntoIterator<Item = f64>, ends: [End; 2], options: Reconstruction) {
+        debug_assert_eq!(ends.map(|e| e == End::Periodic), [self.periodic; 2], "ends match the widths");
+        let n = self.width.len() - 2 * GHOSTS;
+        let mut count = 0;
+        for (m, a) in self.mean[GHOSTS..GHOSTS + n].iter_mut().zip(means) {
+            *m = a;
+            count += 1;
+        }
+        assert_eq!(count, n, "one average per cell");
+        self.reconstruct_loaded(ends, options);
+    }
+
+    /// Ghost widths (periodic wrap or mirror images) and the width-only factors; sizes every
+    /// buffer for the row (no allocation within the capacity).
+    fn prepare_widths(&mut self, periodic: bool) {
         let n = self.width.len() - GHOSTS;
         assert!(n > 0, "a row needs at least one cell");
+        self.periodic = periodic;
         for g in 0..GHOSTS {
-            let (low, sign) = self.ghost_source(-1 - g as isize, n);
-            self.width[GHOSTS - 1 - g] = self.width[GHOSTS + low];
-            self.mean[GHOSTS - 1 - g] = sign * self.mean[GHOSTS + low];
+            self.ghost[g] = ghost_source(-1 - g as isize, n, periodic);
+            self.ghost[GHOSTS + g] = ghost_source((n + g) as isize, n, periodic);
         }
         for g in 0..GHOSTS {
-            let (high, sign) = self.ghost_source((n + g) as isize, n);
-            self.width.push(self.width[GHOSTS + high]);
-            self.mean.push(sign * self.mean[GHOSTS + high]);
+            self.width[GHOSTS - 1 - g] = self.width[GHOSTS + self.ghost[g]];
         }
-    }
-
-    /// Interior cell whose image ghost cell `j` (< 0 or >= n) is, and the sign of the image.
-    fn ghost_source(&self, j: isize, n: usize) -> (usize, f64) {
-        let ni = n as isize;
-        let (end, mirrored) = if j < 0 { (self.ends[0], -1 - j) } else { (self.ends[1], 2 * ni - 1 - j) };
-        match end {
-            End::Periodic => (j.rem_euclid(ni) as usize, 1.0),
-            End::Mirror => (mirrored.clamp(0, ni - 1) as usize, 1.0),
-            End::MirrorOdd => (mirrored.clamp(0, ni - 1) as usize, -1.0),
+        for g in 0..GHOSTS {
+            self.width.push(self.width[GHOSTS + self.ghost[GHOSTS + g]]);
         }
-    }
-
-    fn compute_slopes(&mut self, monotone: bool) {
-        let padded = self.width.len();
-        self.slope.clear();
+        let w = &self.width[..];
+        let padded = w.len();
+        self.slope_factors.clear();
+        self.slope_factors.push(SlopeFactors::default());
+        self.slope_factors.extend((1..padded - 1).map(|p| SlopeFactors::new([w[p - 1], w[p], w[p + 1]])));
+        self.slope_factors.push(SlopeFactors::default());
+        self.face_factors.clear();
+        self.face_factors.extend((0..=n).map(|k| {
+            let p = GHOSTS + k - 1;
+            FaceFactors::new([w[p - 1], w[p], w[p + 1], w[p + 2]])
+        }));
+        self.mean.resize(padded, 0.0);
         self.slope.resize(padded, 0.0);
-        for p in 1..padded - 1 {
-            let w = [self.width[p - 1], self.width[p], self.width[p + 1]];
-            let a = [self.mean[p - 1], self.mean[p], self.mean[p + 1]];
-            self.slope[p] = if monotone { limited_slope(w, a) } else { slope(w, a) };
-        }
+        self.face.resize(n + 1, 0.0);
+        self.cells.resize(n, Parabola::default());
     }
 
-    fn compute_faces(&mut self) {
-        let n = self.width.len() - 2 * GHOSTS;
-        self.face.clear();
+    /// The parabolas of the averages in `mean` (interior cells loaded) on the current widths.
+    fn reconstruct_loaded(&mut self, ends: [End; 2], options: Reconstruction) {
+        self.ends = ends;
+        let n = self.cells.len();
+        let padded = n + 2 * GHOSTS;
+        let mean = &mut self.mean[..padded];
+        let sign = |end: End| if end == End::MirrorOdd { -1.0 } else { 1.0 };
+        for g in 0..GHOSTS {
+            mean[GHOSTS - 1 - g] = sign(ends[0]) * mean[GHOSTS + self.ghost[g]];
+            mean[GHOSTS + n + g] = sign(ends[1]) * mean[GHOSTS + self.ghost[GHOSTS + g]];
+        }
+        let mean = &self.mean[..padded];
+        // Slopes (Eq. 1.7, limited by Eq. 1.8); zero in the outermost ghosts.
+        let (factors, slope) = (&self.slope_factors[..padded], &mut self.slope[..padded]);
+        slope[0] = 0.0;
+        slope[padded - 1] = 0.0;
+        for p in 1..padded - 1 {
+            let a = [mean[p - 1], mean[p], mean[p + 1]];
+            slope[p] = if options.monotone { factors[p].limited_slope(a) } else { factors[p].slope(a) };
+        }
+        // Interface values (Eq. 1.6) and the parabolas.
+        let (factors, face, slope) = (&self.face_factors[..=n], &mut self.face[..=n], &self.slope[..padded]);
         for k in 0..=n {
             let p = GHOSTS + k - 1;
-            let w = [self.width[p - 1], self.width[p], self.width[p + 1], self.width[p + 2]];
-            let a = [self.mean[p - 1], self.mean[p], self.mean[p + 1], self.mean[p + 2]];
-            self.face.push(interface_value(w, a, [self.slope[p], self.slope[p + 1]]));
+            face[k] = factors[k].value([mean[p - 1], mean[p], mean[p + 1], mean[p + 2]], [slope[p], slope[p + 1]]);
+        }
+        let cells = &mut self.cells[..n];
+        for j in 0..n {
+            cells[j] = Parabola { left: face[j], right: face[j + 1], mean: mean[GHOSTS + j] };
+        }
+        if options.contact_steepening {
+            self.steepen_contacts();
+        }
+        if options.monotone {
+            for p in self.cells.iter_mut() {
+                *p = p.monotonized();
+            }
         }
     }
 
@@ -277,6 +412,7 @@ impl Parabolas {
     /// it: positive `swept` takes the high end of cell `face - 1` (and further cells if
     /// needed), negative `swept` takes the low end of cell `face` and returns a negative
     /// amount. Past a wall the last cell's average stands in for the missing cells.
+    #[inline]
     pub fn transfer(&self, face: usize, swept: f64) -> f64 {
         if swept > 0.0 {
             let donor = if face == 0 { self.neighbour(0, -1) } else { Some(face - 1) };
@@ -291,6 +427,7 @@ impl Parabolas {
 
     /// Integral over the first `amount` of coordinate from the face of cell `donor` that
     /// faces away from direction `step`, continuing cell by cell in direction `step`.
+    #[inline]
     fn integrate_from_face(&self, donor: Option<usize>, step: isize, amount: f64) -> f64 {
         let Some(mut j) = donor else { return 0.0 };
         let mut remaining = amount;
@@ -313,32 +450,15 @@ impl Parabolas {
     }
 }
 
-/// Slope delta a_j of the parabola through the averages of cells j-1, j, j+1 (CW84 Eq. 1.7).
-#[inline]
-fn slope(w: [f64; 3], a: [f64; 3]) -> f64 {
-    let [w0, w1, w2] = w;
-    w1 / (w0 + w1 + w2) * ((2.0 * w0 + w1) / (w2 + w1) * (a[2] - a[1]) + (w1 + 2.0 * w2) / (w0 + w1) * (a[1] - a[0]))
-}
-
-/// delta_m a_j: the slope limited so that interface values stay between neighbours (CW84 Eq. 1.8).
-#[inline]
-fn limited_slope(w: [f64; 3], a: [f64; 3]) -> f64 {
-    let (up, down) = (a[2] - a[1], a[1] - a[0]);
-    if up * down <= 0.0 {
-        return 0.0;
-    }
-    let d = slope(w, a);
-    d.abs().min(2.0 * down.abs()).min(2.0 * up.abs()).copysign(d)
-}
-
-/// Interface value a_{j+1/2} between cells j and j+1 from cells j-1..j+2 and the slopes of
-/// cells j and j+1: the uniform form where the four widths are equal, else the general one.
-#[inline]
-fn interface_value(w: [f64; 4], a: [f64; 4], slopes: [f64; 2]) -> f64 {
-    if w[0] == w[1] && w[1] == w[2] && w[2] == w[3] {
-        uniform_interface_value(a, slopes)
+/// Interior cell whose image ghost cell `j` (< 0 or >= n) is: periodic wrap, or the mirror
+/// image across the wall.
+fn ghost_source(j: isize, n: usize, periodic: bool) -> usize {
+    let ni = n as isize;
+    let mirrored = if j < 0 { -1 - j } else { 2 * ni - 1 - j };
+    if periodic {
+        j.rem_euclid(ni) as usize
     } else {
-        nonuniform_interface_value(w, a, slopes)
+        mirrored.clamp(0, ni - 1) as usize
     }
 }
 
@@ -349,14 +469,9 @@ fn uniform_interface_value(a: [f64; 4], slopes: [f64; 2]) -> f64 {
 }
 
 /// Fourth-order interpolation of the interface value on cells of unequal widths (CW84 Eq. 1.6).
-#[inline]
+#[cfg(test)]
 fn nonuniform_interface_value(w: [f64; 4], a: [f64; 4], slopes: [f64; 2]) -> f64 {
-    let [w0, w1, w2, w3] = w;
-    let jump = a[2] - a[1];
-    let low = (w0 + w1) / (2.0 * w1 + w2);
-    let high = (w3 + w2) / (2.0 * w2 + w1);
-    let correction = 2.0 * w2 * w1 / (w1 + w2) * (low - high) * jump - w1 * low * slopes[1] + w2 * high * slopes[0];
-    a[1] + w1 / (w1 + w2) * jump + correction / (w0 + w1 + w2 + w3)
+    FaceFactors::general(w).value(a, slopes)
 }
 
 /// delta^2 a_j, the second divided difference of the averages (CW84 Eq. 1.17).

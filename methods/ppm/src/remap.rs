@@ -89,6 +89,11 @@ pub struct CellField<'a> {
 type Coords<'a> = [&'a [f64]; 2];
 
 /// Preallocated conservative remap between two meshes of one topology.
+///
+/// The cell quantities of a sweep (mass first, then the caller's fields) share the widths
+/// (cell volumes) and the swept volumes, and the three momentum components share theirs
+/// (vertex masses, dual mass fluxes): each line's width-only reconstruction factors are
+/// computed once per sweep and reused by all of them.
 #[derive(Debug)]
 pub struct Remap {
     topo: Arc<Topology>,
@@ -96,22 +101,26 @@ pub struct Remap {
     first_axis: usize,
     /// Cell volumes at the start of the current sweep.
     volume: Vec<f64>,
-    /// Density of the quantity being swept.
+    /// Densities of the cell quantities being swept, mass first: quantity q at q * ncells.
     density: Vec<f64>,
     /// Volume each cell gains through its low along face (per cell line, faces 0..=n).
     swept_along: Vec<f64>,
     /// Volume each cell gains through its low across face.
     swept_across: Vec<f64>,
-    mass_along: Vec<f64>,
-    mass_across: Vec<f64>,
-    field_along: Vec<f64>,
-    field_across: Vec<f64>,
+    /// Transfers of the cell quantities through the along faces, line by line: face k of
+    /// line l for quantity q at (l * quantities + q) * faces + k.
+    cell_along: Vec<f64>,
+    /// Transfers of the cell quantities through the low across faces: quantity q at q * ncells.
+    cell_across: Vec<f64>,
     /// Dual mass each vertex gains through its low along dual face (per vertex line).
     dual_mass_along: Vec<f64>,
     /// Dual mass each vertex gains through its low across dual face.
     dual_mass_across: Vec<f64>,
+    /// The three velocity components: component d at d * nvertices.
     velocity: Vec<f64>,
+    /// Momentum transfers through the along dual faces, laid out as `cell_along`.
     momentum_along: Vec<f64>,
+    /// Momentum transfers through the low across dual faces: component d at d * nvertices.
     momentum_across: Vec<f64>,
     rows: Vec<Parabolas>,
 }
@@ -121,7 +130,6 @@ impl Remap {
         let (nx, ny) = (topo.nx(), topo.ny());
         let (nvx, nvy) = (topo.axes[0].vertices(), topo.axes[1].vertices());
         let (ncells, nvertices) = (topo.ncells(), topo.nvertices());
-        let cell_faces = (ny * (nx + 1)).max(nx * (ny + 1));
         let dual_faces = (nvy * (nvx + 1)).max(nvx * (nvy + 1));
         let longest = nvx.max(nvy);
         Remap {
@@ -129,19 +137,29 @@ impl Remap {
             options,
             first_axis: 0,
             volume: vec![0.0; ncells],
-            density: vec![0.0; ncells],
-            swept_along: vec![0.0; cell_faces],
+            density: Vec::new(),
+            swept_along: vec![0.0; (ny * (nx + 1)).max(nx * (ny + 1))],
             swept_across: vec![0.0; ncells],
-            mass_along: vec![0.0; cell_faces],
-            mass_across: vec![0.0; ncells],
-            field_along: vec![0.0; cell_faces],
-            field_across: vec![0.0; ncells],
+            cell_along: Vec::new(),
+            cell_across: Vec::new(),
             dual_mass_along: vec![0.0; dual_faces],
             dual_mass_across: vec![0.0; nvertices],
-            velocity: vec![0.0; nvertices],
-            momentum_along: vec![0.0; dual_faces],
-            momentum_across: vec![0.0; nvertices],
+            velocity: vec![0.0; 3 * nvertices],
+            momentum_along: vec![0.0; 3 * dual_faces],
+            momentum_across: vec![0.0; 3 * nvertices],
             rows: (0..longest).map(|_| Parabolas::with_capacity(longest)).collect(),
+        }
+    }
+
+    /// Room for `quantities` cell quantities (mass included): allocated by the first remap,
+    /// or when a call brings more fields than any before.
+    fn reserve_cell_quantities(&mut self, quantities: usize) {
+        let cells = self.topo.ncells();
+        let faces = self.swept_along.len();
+        if self.density.len() < quantities * cells {
+            self.density.resize(quantities * cells, 0.0);
+            self.cell_across.resize(quantities * cells, 0.0);
+            self.cell_along.resize(quantities * faces, 0.0);
         }
     }
 
@@ -212,44 +230,58 @@ impl Remap {
         vertex_mass: &mut [f64],
         momentum: &mut [&mut [f64]; 3],
     ) {
+        let quantities = 1 + cells.len();
+        self.reserve_cell_quantities(quantities);
         let topo = &*self.topo;
         let sweep = Sweep::new(topo, axis);
+        let (ncells, nvertices) = (topo.ncells(), topo.nvertices());
         let cell_faces = sweep.cells.lines * sweep.cells.faces();
         let dual_faces = sweep.vertices.lines * sweep.vertices.faces();
         cell_volumes(topo, old, &mut self.volume);
         swept_volumes(topo, &sweep, old, new, &mut self.swept_along[..cell_faces], &mut self.swept_across);
 
-        let cell_pass = CellPass {
-            sweep: &sweep,
-            volume: &self.volume,
-            swept_along: &self.swept_along[..cell_faces],
-            swept_across: &self.swept_across,
-            options: self.options.cells,
-        };
-        let (mass_along, mass_across) = (&mut self.mass_along[..cell_faces], &mut self.mass_across);
-        cell_pass.transfers(mass, Parity::Scalar, &mut self.density, &mut self.rows, mass_along, mass_across);
-        apply_transfers(&sweep.cells, mass_along, mass_across, mass);
-        let (field_along, field_across) = (&mut self.field_along[..cell_faces], &mut self.field_across);
-        for field in cells.iter_mut() {
-            cell_pass.transfers(field.integral, field.parity, &mut self.density, &mut self.rows, field_along, field_across);
-            apply_transfers(&sweep.cells, field_along, field_across, field.integral);
+        // Cell quantities: mass, then the fields.
+        let density = &mut self.density[..quantities * ncells];
+        specific(mass, &self.volume, &mut density[..ncells]);
+        for (field, d) in cells.iter().zip(density[ncells..].chunks_mut(ncells)) {
+            specific(field.integral, &self.volume, d);
+        }
+        let parity = |q: usize| if q == 0 { Parity::Scalar } else { cells[q - 1].parity };
+        let cell_lines = Along { lines: &sweep.cells, quantities };
+        let (cell_along, cell_across) = (&mut self.cell_along[..quantities * cell_faces], &mut self.cell_across[..quantities * ncells]);
+        let ends = |q: usize| sweep.cell_ends(parity(q));
+        let options = self.options.cells;
+        let swept = &self.swept_along[..cell_faces];
+        line_transfers(&mut self.rows, cell_lines, (&self.volume, &*density), ends, options, swept, cell_along);
+        for (q, across) in cell_across.chunks_mut(ncells).enumerate() {
+            donor_transfers(&sweep.cells, &density[q * ncells..(q + 1) * ncells], &self.swept_across, across);
+        }
+        let cell_along = &*cell_along;
+        apply_transfers(cell_lines.of(0, cell_along), &cell_across[..ncells], mass);
+        for (q, field) in cells.iter_mut().enumerate() {
+            let across = &cell_across[(q + 1) * ncells..(q + 2) * ncells];
+            apply_transfers(cell_lines.of(q + 1, cell_along), across, field.integral);
         }
 
+        // Dual masses and momentum.
         let (dual_along, dual_across) = (&mut self.dual_mass_along[..dual_faces], &mut self.dual_mass_across);
-        dual_mass_along(&sweep, mass_along, dual_along);
-        dual_mass_across(&sweep, mass_across, dual_across);
-        let (momentum_along, momentum_across) = (&mut self.momentum_along[..dual_faces], &mut self.momentum_across);
-        for (component, p) in momentum.iter_mut().enumerate() {
-            specific(p, vertex_mass, &mut self.velocity);
-            let ends = sweep.velocity_ends(component);
-            let vertices = &sweep.vertices;
-            let reconstructed = (&*vertex_mass, &self.velocity[..]);
-            let options = self.options.velocity;
-            line_transfers(&mut self.rows, vertices, reconstructed, ends, options, dual_along, momentum_along);
-            donor_transfers(vertices, &self.velocity, dual_across, momentum_across);
-            apply_transfers(vertices, momentum_along, momentum_across, p);
+        dual_mass_along(&sweep, cell_lines.of(0, cell_along), dual_along);
+        dual_mass_across(&sweep, &cell_across[..ncells], dual_across);
+        let velocity = &mut self.velocity;
+        for (p, u) in momentum.iter().zip(velocity.chunks_mut(nvertices)) {
+            specific(p, vertex_mass, u);
         }
-        apply_transfers(&sweep.vertices, dual_along, dual_across, vertex_mass);
+        let vertex_lines = Along { lines: &sweep.vertices, quantities: 3 };
+        let (momentum_along, momentum_across) = (&mut self.momentum_along[..3 * dual_faces], &mut self.momentum_across);
+        let ends = |component: usize| sweep.velocity_ends(component);
+        let options = self.options.velocity;
+        line_transfers(&mut self.rows, vertex_lines, (&*vertex_mass, &velocity[..]), ends, options, dual_along, momentum_along);
+        for (d, p) in momentum.iter_mut().enumerate() {
+            let (u, across) = (&velocity[d * nvertices..(d + 1) * nvertices], &mut momentum_across[d * nvertices..(d + 1) * nvertices]);
+            donor_transfers(&sweep.vertices, u, dual_across, across);
+            apply_transfers(vertex_lines.of(d, momentum_along), across, p);
+        }
+        apply_transfers(Along { lines: &sweep.vertices, quantities: 1 }.of(0, dual_along), dual_across, vertex_mass);
     }
 }
 
@@ -283,20 +315,9 @@ impl Lines {
         }
     }
 
+    /// Neighbour of entity (k, l) in the previous line; `None` at a wall.
     #[inline]
-    fn position(&self, i: usize) -> (usize, usize) {
-        let (a, b) = (i % self.stride, i / self.stride);
-        if self.axis == 0 {
-            (a, b)
-        } else {
-            (b, a)
-        }
-    }
-
-    /// Neighbour of entity `i` in the previous line; `None` at a wall.
-    #[inline]
-    fn below(&self, i: usize) -> Option<usize> {
-        let (k, l) = self.position(i);
+    fn below(&self, k: usize, l: usize) -> Option<usize> {
         match (l, self.periodic_across) {
             (0, false) => None,
             (0, true) => Some(self.index(k, self.lines - 1)),
@@ -304,10 +325,9 @@ impl Lines {
         }
     }
 
-    /// Neighbour of entity `i` in the next line; `None` at a wall.
+    /// Neighbour of entity (k, l) in the next line; `None` at a wall.
     #[inline]
-    fn above(&self, i: usize) -> Option<usize> {
-        let (k, l) = self.position(i);
+    fn above(&self, k: usize, l: usize) -> Option<usize> {
         if l + 1 < self.lines {
             Some(self.index(k, l + 1))
         } else if self.periodic_across {
@@ -315,6 +335,19 @@ impl Lines {
         } else {
             None
         }
+    }
+
+    /// `f(i, k, l, &mut out[i])` for every entity i = (k, l), in parallel over the rows of the
+    /// stored layout (no index division per entity).
+    #[inline]
+    fn for_each(&self, out: &mut [f64], f: impl Fn(usize, usize, usize, &mut f64) + Sync) {
+        let stride = self.stride;
+        out.par_chunks_mut(stride).enumerate().for_each(|(r, row)| {
+            for (a, o) in row.iter_mut().enumerate() {
+                let (k, l) = if self.axis == 0 { (a, r) } else { (r, a) };
+                f(r * stride + a, k, l, o);
+            }
+        });
     }
 }
 
@@ -397,40 +430,12 @@ fn swept_volumes(topo: &Topology, sweep: &Sweep, old: Coords, new: Coords, along
             *gain = if wall { 0.0 } else { low_face_gain(topo, old, new, lines.index(k % n, r), sweep.axis) };
         }
     });
-    across.par_iter_mut().enumerate().for_each(|(c, gain)| {
-        *gain = match lines.below(c) {
+    lines.for_each(across, |c, k, l, gain| {
+        *gain = match lines.below(k, l) {
             Some(_) => low_face_gain(topo, old, new, c, 1 - sweep.axis),
             None => 0.0,
         };
     });
-}
-
-/// What the cell quantities of one sweep share: the geometry and the swept volumes.
-struct CellPass<'a> {
-    sweep: &'a Sweep,
-    volume: &'a [f64],
-    swept_along: &'a [f64],
-    swept_across: &'a [f64],
-    options: Reconstruction,
-}
-
-impl CellPass<'_> {
-    /// Transfers of the cell quantity with integrals `integral` through all faces.
-    fn transfers(
-        &self,
-        integral: &[f64],
-        parity: Parity,
-        density: &mut [f64],
-        rows: &mut [Parabolas],
-        along: &mut [f64],
-        across: &mut [f64],
-    ) {
-        specific(integral, self.volume, density);
-        let cells = &self.sweep.cells;
-        let ends = self.sweep.cell_ends(parity);
-        line_transfers(rows, cells, (self.volume, &*density), ends, self.options, self.swept_along, along);
-        donor_transfers(cells, density, self.swept_across, across);
-    }
 }
 
 /// `amount / measure` entity by entity (a density per volume, or a velocity per mass; zero
@@ -439,25 +444,64 @@ fn specific(amount: &[f64], measure: &[f64], out: &mut [f64]) {
     out.par_iter_mut().zip(amount).zip(measure).for_each(|((o, &a), &m)| *o = if m != 0.0 { a / m } else { 0.0 });
 }
 
-/// Transfers through the along faces of every line: line `l` is reconstructed from
-/// `(width, value)` of its entities, and face `k` of line `l` sweeps `swept[l * faces + k]`
-/// of the width coordinate from the low to the high side.
+/// The along-face transfers of `quantities` quantities on one family of lines, stored line by
+/// line (face k of line l for quantity q at (l * quantities + q) * faces + k).
+#[derive(Clone, Copy)]
+struct Along<'a> {
+    lines: &'a Lines,
+    quantities: usize,
+}
+
+impl<'a> Along<'a> {
+    /// The transfers of quantity `q` in `data`.
+    fn of<'d>(self, q: usize, data: &'d [f64]) -> AlongOf<'a, 'd> {
+        AlongOf { lines: self.lines, data, stride: self.quantities * self.lines.faces(), offset: q * self.lines.faces() }
+    }
+}
+
+/// The along-face transfers of one quantity: line l's faces at `data[l * stride + offset..]`.
+#[derive(Clone, Copy)]
+struct AlongOf<'a, 'd> {
+    lines: &'a Lines,
+    data: &'d [f64],
+    stride: usize,
+    offset: usize,
+}
+
+impl AlongOf<'_, '_> {
+    #[inline]
+    fn line(&self, l: usize) -> &[f64] {
+        let start = l * self.stride + self.offset;
+        &self.data[start..start + self.lines.faces()]
+    }
+}
+
+/// Transfers through the along faces of every line for every quantity: line `l` gets the
+/// widths `width` of its entities once, then each quantity q is reconstructed on them from
+/// `values[q * entities..]` with row ends `ends(q)`, and face `k` of line `l` sweeps
+/// `swept[l * faces + k]` of the width coordinate from the low to the high side.
 fn line_transfers(
     rows: &mut [Parabolas],
-    lines: &Lines,
-    (width, value): (&[f64], &[f64]),
-    ends: [End; 2],
+    along: Along<'_>,
+    (width, values): (&[f64], &[f64]),
+    ends: impl Fn(usize) -> [End; 2] + Sync,
     options: Reconstruction,
     swept: &[f64],
     transfer: &mut [f64],
 ) {
+    let (lines, quantities) = (along.lines, along.quantities);
     let faces = lines.faces();
-    rows.par_iter_mut().zip(transfer.par_chunks_mut(faces)).zip(swept.par_chunks(faces)).enumerate().for_each(
+    let entities = width.len();
+    let periodic = ends(0)[0] == End::Periodic;
+    rows.par_iter_mut().zip(transfer.par_chunks_mut(quantities * faces)).zip(swept.par_chunks(faces)).enumerate().for_each(
         |(l, ((row, transfer), swept))| {
-            let entities = (0..lines.along).map(|k| lines.index(k, l));
-            row.build(entities.map(|i| (width[i], value[i])), ends, options);
-            for (face, (t, &s)) in transfer.iter_mut().zip(swept).enumerate() {
-                *t = row.transfer(face, s);
+            row.set_widths((0..lines.along).map(|k| width[lines.index(k, l)]), periodic);
+            for (q, transfer) in transfer.chunks_mut(faces).enumerate() {
+                let value = &values[q * entities..(q + 1) * entities];
+                row.reconstruct((0..lines.along).map(|k| value[lines.index(k, l)]), ends(q), options);
+                for (face, (t, &s)) in transfer.iter_mut().zip(swept).enumerate() {
+                    *t = row.transfer(face, s);
+                }
             }
         },
     );
@@ -466,8 +510,9 @@ fn line_transfers(
 /// Donor-cell transfers through the low across face of every entity: `swept[i]` moves from
 /// the entity below into entity `i` carrying the upwind entity's `value`.
 fn donor_transfers(lines: &Lines, value: &[f64], swept: &[f64], transfer: &mut [f64]) {
-    transfer.par_iter_mut().zip(swept).enumerate().for_each(|(i, (t, &s))| {
-        *t = match lines.below(i) {
+    lines.for_each(transfer, |i, k, l, t| {
+        let s = swept[i];
+        *t = match lines.below(k, l) {
             Some(below) if s > 0.0 => s * value[below],
             Some(_) => s * value[i],
             None => 0.0,
@@ -476,12 +521,11 @@ fn donor_transfers(lines: &Lines, value: &[f64], swept: &[f64], transfer: &mut [
 }
 
 /// q_i += (gain through the low faces) - (gain of the neighbours through their low faces).
-fn apply_transfers(lines: &Lines, along: &[f64], across: &[f64], q: &mut [f64]) {
-    let faces = lines.faces();
-    q.par_iter_mut().enumerate().for_each(|(i, q)| {
-        let (k, l) = lines.position(i);
-        let line = &along[l * faces..(l + 1) * faces];
-        let above = lines.above(i).map_or(0.0, |a| across[a]);
+fn apply_transfers(along: AlongOf<'_, '_>, across: &[f64], q: &mut [f64]) {
+    let lines = along.lines;
+    lines.for_each(q, |i, k, l, q| {
+        let line = along.line(l);
+        let above = lines.above(k, l).map_or(0.0, |a| across[a]);
         *q += line[k] - line[k + 1] + across[i] - above;
     });
 }
@@ -489,14 +533,13 @@ fn apply_transfers(lines: &Lines, along: &[f64], across: &[f64], q: &mut [f64]) 
 /// Dual mass through the low along dual face of every vertex (half-index shift): the dual
 /// face of vertex k crosses the cells k-1 of the two cell lines around the vertex line, and
 /// its flux is the mean of the mass fluxes through the four along faces of those cells.
-fn dual_mass_along(sweep: &Sweep, cell_along: &[f64], dual_along: &mut [f64]) {
-    let cell_faces = sweep.cells.faces();
+fn dual_mass_along(sweep: &Sweep, cell_along: AlongOf<'_, '_>, dual_along: &mut [f64]) {
     dual_along.par_chunks_mut(sweep.vertices.faces()).enumerate().for_each(|(l, dual)| {
         let cell_lines = [sweep.across.wrap_cell(l as isize - 1), sweep.across.wrap_cell(l as isize)];
         for (k, flux) in dual.iter_mut().enumerate() {
             *flux = match sweep.along.wrap_cell(k as isize - 1) {
                 Some(c) => {
-                    let faces_of = |r: usize| cell_along[r * cell_faces + c] + cell_along[r * cell_faces + c + 1];
+                    let faces_of = |r: usize| cell_along.line(r)[c] + cell_along.line(r)[c + 1];
                     0.25 * cell_lines.iter().flatten().map(|&r| faces_of(r)).sum::<f64>()
                 }
                 None => 0.0,
@@ -510,15 +553,11 @@ fn dual_mass_along(sweep: &Sweep, cell_along: &[f64], dual_along: &mut [f64]) {
 /// mean of the mass fluxes through the across faces below and above those two cells.
 fn dual_mass_across(sweep: &Sweep, cell_across: &[f64], dual_across: &mut [f64]) {
     let cells = &sweep.cells;
-    dual_across.par_iter_mut().enumerate().for_each(|(v, flux)| {
-        let (k, l) = sweep.vertices.position(v);
+    sweep.vertices.for_each(dual_across, |_, k, l, flux| {
         *flux = match sweep.across.wrap_cell(l as isize - 1) {
             Some(r) => {
                 let columns = [sweep.along.wrap_cell(k as isize - 1), sweep.along.wrap_cell(k as isize)];
-                let faces_of = |c: usize| {
-                    let cell = cells.index(c, r);
-                    cell_across[cell] + cells.above(cell).map_or(0.0, |a| cell_across[a])
-                };
+                let faces_of = |c: usize| cell_across[cells.index(c, r)] + cells.above(c, r).map_or(0.0, |a| cell_across[a]);
                 0.25 * columns.iter().flatten().map(|&c| faces_of(c)).sum::<f64>()
             }
             None => 0.0,
