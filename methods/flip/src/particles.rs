@@ -130,7 +130,10 @@ impl Particles {
     }
 
     /// Stable counting sort by cell, using `scratch` (same length) as the buffer; fills `index`.
+    /// Particles already in cell order (no particle changed cell, or none overtook another) are
+    /// left in place: the stable sort's permutation is then the identity.
     pub fn sort_by_cell(&mut self, ncells: usize, index: &mut CellIndex, scratch: &mut SortScratch) {
+        use rayon::prelude::*;
         let n = self.len();
         index.start.clear();
         index.start.resize(ncells + 1, 0);
@@ -140,6 +143,9 @@ impl Particles {
         for c in 0..ncells {
             index.start[c + 1] += index.start[c];
         }
+        if self.cell.par_windows(2).all(|w| w[0] <= w[1]) {
+            return;
+        }
         scratch.order.resize(n, 0);
         scratch.cursor.clear();
         scratch.cursor.extend_from_slice(&index.start[..ncells]);
@@ -148,29 +154,21 @@ impl Particles {
             scratch.order[*slot] = k;
             *slot += 1;
         }
+        // The permutation of each array is a parallel gather (data movement only).
         let order = &scratch.order;
         let buf = &mut scratch.values;
         buf.resize(n, 0.0);
         let mut permute = |v: &mut Vec<f64>| {
-            for (dst, &src) in buf.iter_mut().zip(order.iter()) {
-                *dst = v[src];
-            }
+            buf.par_iter_mut().zip(order.par_iter()).for_each(|(dst, &src)| *dst = v[src]);
             std::mem::swap(v, buf);
         };
         for_each_array!(self, permute);
-        scratch.ids.resize(n, 0);
-        for (dst, &src) in scratch.ids.iter_mut().zip(order.iter()) {
-            *dst = self.id[src];
+        let ids = &mut scratch.ids;
+        ids.resize(n, 0);
+        for v in [&mut self.id, &mut self.label, &mut self.cell] {
+            ids.par_iter_mut().zip(order.par_iter()).for_each(|(dst, &src)| *dst = v[src]);
+            std::mem::swap(v, ids);
         }
-        std::mem::swap(&mut self.id, &mut scratch.ids);
-        for (dst, &src) in scratch.ids.iter_mut().zip(order.iter()) {
-            *dst = self.label[src];
-        }
-        std::mem::swap(&mut self.label, &mut scratch.ids);
-        for (dst, &src) in scratch.ids.iter_mut().zip(order.iter()) {
-            *dst = self.cell[src];
-        }
-        std::mem::swap(&mut self.cell, &mut scratch.ids);
     }
 }
 
