@@ -24,7 +24,7 @@ use crate::particles::{CellIndex, Particles, Seeding, SortScratch};
 use crate::seed::seed_particles;
 use crate::shapes::MAX_ORDER;
 use crate::transfer::{
-    cell_internal_energy, cell_mass, cell_mass_magnetization, gather_cells, interpolate_vertices, vertex_moments, LeastNorm,
+    cell_internal_energy, cell_mass, cell_mass_magnetization, gather_cells_updating, interpolate_vertices, vertex_moments, LeastNorm,
     TransferScratch, Weights,
 };
 use flipmhd::backend::{Backend, BackendArrays, Ctx, Method, Moved, ParticleArrays};
@@ -225,14 +225,14 @@ impl Flip {
         }
     }
 
-    /// Add `sign` times the particle magnetic energy e_p = mu_p . B_p / (2 m_p) (Eq. 31a), with
-    /// B_p interpolated from the grid's B, to the particle internal energies.
-    fn magnetic_energy(&mut self, grid: &GridState, sign: f64) {
+    /// Add the particle magnetic energy e_p = mu_p . B_p / (2 m_p) (Eq. 31a), with B_p
+    /// interpolated from the grid's B, to the particle internal energies.
+    fn add_magnetic_energy(&mut self, grid: &GridState) {
         let (b, w) = (&grid.b, &self.weights);
         let p = &mut self.particles;
         (&mut p.eint, &p.mass, (&p.mux, &p.muy, &p.muz)).into_par_iter().enumerate().for_each(|(k, (e, &m, (mx, my, mz)))| {
             let bp = w.interpolate(k, [&b.x, &b.y, &b.z]);
-            *e += sign * (0.5 * (mx * bp[0] + my * bp[1] + mz * bp[2]) / m);
+            *e += 0.5 * (mx * bp[0] + my * bp[1] + mz * bp[2]) / m;
         });
     }
 
@@ -390,7 +390,7 @@ impl Backend for Flip {
     /// internal energy, as after every grid -> particle step (Sec. IV.B).
     fn start(&mut self, ctx: &Ctx, grid: &GridState) {
         if ctx.physics.field.any() {
-            self.magnetic_energy(grid, 1.0);
+            self.add_magnetic_energy(grid);
         }
     }
 
@@ -403,16 +403,20 @@ impl Backend for Flip {
     /// internal energies with the new B (Sec. IV.B), before they give the cell internal energy.
     fn projected(&mut self, ctx: &Ctx, grid: &mut GridState) -> Result<(), Trouble> {
         let mesh = ctx.mesh;
-        let field = ctx.physics.field.any();
-        if field {
-            self.magnetic_energy(grid, -1.0);
-        }
-        if field {
-            // The internal energy and N_c = sum_p S_pc (Eq. 24) in one scatter: each sum keeps
-            // its own order, so the bits equal those of two passes.
-            let p = &self.particles;
+        if ctx.physics.field.any() {
+            // e_p taken out of each particle's internal energy (with B_p from the new B), then
+            // the cell internal energy and N_c = sum_p S_pc (Eq. 24), in one scatter: each sum
+            // keeps its own order, so the bits equal those of three passes.
+            let (w, b) = (&self.weights, &grid.b);
+            let p = &mut self.particles;
+            let (mass, mux, muy, muz) = (&p.mass, &p.mux, &p.muy, &p.muz);
+            let without_ep = |k: usize, e: &mut f64| {
+                let (bp, m) = (w.interpolate(k, [&b.x, &b.y, &b.z]), mass[k]);
+                *e += -(0.5 * (mux[k] * bp[0] + muy[k] * bp[1] + muz[k] * bp[2]) / m);
+                [m * *e, 1.0]
+            };
             let (eint, sums) = (&mut grid.eint, &mut self.weight_sum);
-            gather_cells(mesh, &self.weights, &self.index, |k| [p.mass[k] * p.eint[k], 1.0], [eint, sums], &mut self.transfer);
+            gather_cells_updating(mesh, w, &self.index, &mut p.eint, without_ep, [eint, sums], &mut self.transfer);
             for c in 0..grid.cmass.len() {
                 grid.eint[c] /= grid.cmass[c];
             }

@@ -241,6 +241,53 @@ pub fn gather_cells<const N: usize>(
     });
 }
 
+/// [`gather_cells`] whose quantities `q(k, &mut value_k)` may also update a per-particle value
+/// (`values[k]`): each particle is visited exactly once, so a pass over the particles that
+/// changes a value and the scatter that sums it become one.
+pub fn gather_cells_updating<const N: usize>(
+    mesh: &Mesh,
+    w: &Weights,
+    index: &CellIndex,
+    values: &mut [f64],
+    q: impl Fn(usize, &mut f64) -> [f64; N] + Sync,
+    out: [&mut [f64]; N],
+    scratch: &mut TransferScratch,
+) {
+    assert!(values.len() >= w.len() && index.start.last().is_none_or(|&n| n <= values.len()), "one value per particle");
+    let shared = SharedValues { ptr: values.as_mut_ptr() };
+    gather_cells(
+        mesh,
+        w,
+        index,
+        |k| {
+            // SAFETY: k < values.len() (checked above), and every particle belongs to exactly
+            // one cell, which the scatter visits once: no two calls share a k.
+            q(k, unsafe { shared.get(k) })
+        },
+        out,
+        scratch,
+    );
+}
+
+/// The particle values [`gather_cells_updating`] hands out one at a time.
+struct SharedValues {
+    ptr: *mut f64,
+}
+// SAFETY: each element is reached by exactly one worker (see `gather_cells_updating`).
+unsafe impl Send for SharedValues {}
+unsafe impl Sync for SharedValues {}
+
+impl SharedValues {
+    /// # Safety
+    /// `k` is in bounds and no other reference to element `k` is live.
+    #[inline(always)]
+    #[allow(clippy::mut_from_ref)]
+    unsafe fn get(&self, k: usize) -> &mut f64 {
+        // SAFETY: the caller's contract.
+        unsafe { &mut *self.ptr.add(k) }
+    }
+}
+
 /// Per-vertex sums `out_k[v] = sum_p N_v(x_p) q_k(p)` with the bilinear weights of Eq. 6.
 pub fn gather_vertices<const N: usize>(
     mesh: &Mesh,
