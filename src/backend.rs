@@ -35,7 +35,7 @@ pub enum BackendArrays {
 }
 
 /// Particle arrays of a snapshot (one entry per particle in each).
-#[derive(Clone, Debug, Default, PartialEq)]
+#[derive(Clone, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct ParticleArrays {
     pub x: Vec<f64>,
     pub y: Vec<f64>,

@@ -7,6 +7,7 @@ use crate::error::InputError;
 use crate::mesh::{centroid, Side};
 use crate::output::atomic::write_atomic;
 use crate::output::figures::{self, Axis, ColorScale, Colormap, LinePlot, MapFigure, MapPanel, Series};
+use crate::output::space::{npy_size, Need};
 use crate::scene::file::{Motion, RunTable};
 use crate::scene::Settings;
 use crate::simulation::{History, State};
@@ -66,11 +67,7 @@ impl RunDir {
     /// A file created and removed again: a read-only or unwritable directory is found here,
     /// before the run computes anything.
     fn check_writable(&self) -> Result<(), InputError> {
-        tempfile::Builder::new()
-            .prefix(".flipmhd-write-check-")
-            .tempfile_in(&self.path)
-            .map(drop)
-            .map_err(|e| InputError::new(format!("output directory {}: not writable: {e}", self.path.display())))
+        crate::output::space::writable(&self.path)
     }
 
     /// The run starts writing: an earlier run's files are removed.
@@ -180,6 +177,26 @@ pub fn write_snapshot(dir: &Path, sim: &State) -> io::Result<()> {
     }
     crate::output::vtk::write_grid(dir, sim)?;
     crate::output::vtk::write_particles(dir, sim)
+}
+
+/// What the run will write from now on, at least ([`crate::output::space`]): each snapshot
+/// still to come, as its .npy arrays and their VTK versions (the same Float64 values again,
+/// base64 in XML, so at least as many bytes), and `checkpoints` checkpoints of
+/// `checkpoint_bytes`. Figures and the history are left out (a lower bound).
+pub fn need(sim: &State, checkpoint_bytes: u64, checkpoints: u64) -> Need {
+    let (nc, nv) = (sim.mesh.ncells(), sim.mesh.nvertices());
+    let cells = (2 + cell_arrays(sim).len()) as u64 * npy_size(nc);
+    let vertices = (2 + vertex_arrays(sim).len()) as u64 * npy_size(nv);
+    let particles: u64 = match sim.backend.arrays() {
+        BackendArrays::Particles(p) => p.columns().iter().map(|(_, d)| npy_size(d.len())).sum(),
+        BackendArrays::Grid => 0,
+    };
+    Need {
+        snapshots: sim.settings.output.snapshots.len().saturating_sub(sim.snapshot),
+        snapshot_bytes: 2 * (cells + vertices + particles),
+        checkpoint_bytes,
+        checkpoints,
+    }
 }
 
 /// The cell arrays of a snapshot under their .npy names (C order over [ny, nx]).

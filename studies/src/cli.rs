@@ -69,6 +69,13 @@ struct StudyArgs {
     /// Rebuild the figures and REPORT.md from the stored case results without running.
     #[arg(long, group = "mode")]
     report_only: bool,
+    /// Wall time between checkpoints of a case's runs (under <out>/runs/<case>; 0: none): the
+    /// same command run again continues them.
+    #[arg(long, value_name = "SECONDS", default_value_t = 60.0)]
+    checkpoint_every: f64,
+    /// Keep the run directories (checkpoints, snapshots) of finished cases.
+    #[arg(long)]
+    keep_runs: bool,
 }
 
 /// Exit status of bad input.
@@ -223,6 +230,15 @@ fn study_command(args: &StudyArgs) -> i32 {
         None if args.collect || args.report_only => Mode::Collect,
         None => Mode::All,
     };
+    if !(args.checkpoint_every.is_finite() && args.checkpoint_every >= 0.0) {
+        eprintln!("error: --checkpoint-every {}: expected seconds >= 0", args.checkpoint_every);
+        return BAD_INPUT;
+    }
+    let every = (args.checkpoint_every > 0.0).then(|| std::time::Duration::from_secs_f64(args.checkpoint_every));
+    crate::study::run_dir::configure(every, args.keep_runs);
+    if let Some(signal) = stop_signal() {
+        crate::study::run_dir::set_stop_signal(signal);
+    }
     let out = args.out.clone().unwrap_or_else(|| crate::reproduce::default_dir(study));
     let ctx = Context { quick: args.quick, out, progress: true };
     match study.execute(&ctx, mode) {

@@ -7,7 +7,8 @@ use flipmhd::backend::{Backend, BackendArrays};
 use flipmhd::checkpoint::{self, Checkpoint, Provenance};
 use flipmhd::error::{InputError, Trouble};
 use flipmhd::output::atomic::write_atomic;
-use flipmhd::output::run::{history_csv, run_figures, scene_toml, summary, write_snapshot, RunDir, Status};
+use flipmhd::output::run::{history_csv, need, run_figures, scene_toml, summary, write_snapshot, RunDir, Status};
+use flipmhd::output::space;
 use flipmhd::output::vtk::write_series;
 use flipmhd::scene::file::{self, CheckpointEvery, RunTable, SceneFile};
 use flipmhd::scene::{resolve, Resolved, Settings};
@@ -72,7 +73,7 @@ pub struct RunOptions<'a> {
 }
 
 /// The resolved scene as a checkpoint records it: scene.toml without the `[run]` table.
-fn scene_text(settings: &Settings) -> String {
+pub fn scene_text(settings: &Settings) -> String {
     toml::to_string_pretty(&settings.to_file()).expect("scene serialises")
 }
 
@@ -89,11 +90,11 @@ fn physics_of(mut f: SceneFile) -> SceneFile {
 /// is computed or written.
 pub fn run_scene(resolved: Resolved, backend: Box<dyn Backend>, out: &Path, options: RunOptions) -> Result<Outcome, RunError> {
     let dir = RunDir::prepare(out)?;
-    let sim = match Simulation::new(resolved, backend) {
+    let sim = match Simulation::new(resolved, backend).map_err(RunError::from).and_then(|sim| Ok(check_room(&sim, out).map(|_| sim)?)) {
         Ok(sim) => sim,
         Err(e) => {
             dir.abandon();
-            return Err(e.into());
+            return Err(e);
         }
     };
     dir.begin()?;
@@ -131,6 +132,7 @@ pub fn resume_run(dir: &Path, scene: Option<&Path>, overrides: &[String], option
     }
     let sim = Simulation::resume(resolved, backend, &ck.core, &ck.backend)
         .map_err(|e| RunError::from(e).with_context(&format!("checkpoint {}", path.display())))?;
+    check_room(&sim, dir)?;
     // Bits are the same only with the same code: said once the checkpoint is taken.
     let here = commit();
     if ck.provenance.commit != here {
@@ -138,6 +140,16 @@ pub fn resume_run(dir: &Path, scene: Option<&Path>, overrides: &[String], option
     }
     run_dir.resume()?;
     drive(sim, &run_dir, options)
+}
+
+/// The room the run needs from now on against the free space of `dir`'s file system, before
+/// its first step: its snapshots, and its checkpoint (two at once where they are periodic: an
+/// atomic replacement holds the old one beside the new; one for a signal's). Bad input if short.
+fn check_room(sim: &Simulation, dir: &Path) -> Result<(), InputError> {
+    let (core, backend) = sim.checkpoint();
+    let state = sim.state();
+    let checkpoints = if state.settings.output.checkpoint_every.is_some() { 2 } else { 1 };
+    need(&state, (core.len() + backend.len()) as u64, checkpoints).check(dir, space::available(dir))
 }
 
 impl RunError {

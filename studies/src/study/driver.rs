@@ -1,11 +1,13 @@
 //! The modes of `flipmhd study NAME` for a five-part study ([`Typed`]) and rendering: findings
 //! to figures, REPORT.md and summary.json.
 
+use super::run_dir;
 use super::store::{self, Cost, Done};
 use super::{claims_table, Context, Entry, Options, Report, Study, StudyCase, StudyError, Table, Timing};
 use flipmhd::error::InputError;
 use flipmhd::output::atomic::write_atomic;
 use serde_json::{json, Map, Value};
+use std::path::PathBuf;
 use std::str::FromStr;
 
 /// What `flipmhd study NAME` does.
@@ -94,35 +96,49 @@ impl<S: Study> Entry for Typed<S> {
 /// Run cases and store each as it finishes, so that an interrupted sweep keeps what it
 /// finished: in parallel (each run also uses the thread pool inside), or one at a time for a
 /// study that measures run time ([`Timing::Alone`]).
+/// A case's runs checkpoint into its run directory ([`run_dir`]), which goes once its record is
+/// written; the folder is checked writable before any case runs (bad input if not).
 fn run_and_store<S: Study>(study: &S, ctx: &Context, cases: Vec<&S::Case>) -> Result<(), StudyError> {
     use rayon::prelude::*;
-    std::fs::create_dir_all(&ctx.out)?;
+    let cases_dir = ctx.out.join("cases");
+    std::fs::create_dir_all(&cases_dir)
+        .map_err(|e| InputError::new(format!("output directory {}: cannot be created: {e}", cases_dir.display())))?;
+    flipmhd::output::space::writable(&cases_dir)?;
     let store = |case: &S::Case, (result, cost): (S::Result, Cost)| -> Result<(), StudyError> {
         store::save(&ctx.out, &case.id(), case, &result, cost)?;
+        run_dir::case_done(&ctx.out, &case.id())?;
         Ok(())
     };
-    match study.timing() {
+    let ran = match study.timing() {
         Timing::Shared => cases.par_iter().try_for_each(|case| {
             let start = std::time::Instant::now();
-            let result = study.run(case, ctx.progress)?;
+            let result = run_dir::in_case(run_dir::case_dir(&ctx.out, &case.id()), || study.run(case, ctx.progress))?;
             store(case, (result, Cost { wall_s: start.elapsed().as_secs_f64(), threads: rayon::current_num_threads(), ..Cost::default() }))
         }),
-        Timing::Alone { repeat_until_s, max_repeats } => {
-            cases.iter().try_for_each(|case| store(case, timed(study, case, ctx.progress, repeat_until_s, max_repeats)?))
-        }
+        Timing::Alone { repeat_until_s, max_repeats } => cases.iter().try_for_each(|case| {
+            let dir = run_dir::case_dir(&ctx.out, &case.id());
+            store(case, timed(study, case, ctx.progress, repeat_until_s, max_repeats, Some(dir))?)
+        }),
+    };
+    // What a run of another case left in a case's directory while it finished.
+    if ran.is_ok() {
+        cases.iter().try_for_each(|case| run_dir::case_done(&ctx.out, &case.id()))?;
     }
+    ran
 }
 
 /// Run a case alone; while the runs so far took less than `repeat_until_s` in all, run it
 /// again (at most `max_repeats` times) and keep the fastest run's wall time, with its CPU
 /// time and the load average after it (the minimum is the estimate least disturbed by other
-/// work on the machine: that only ever adds time). The result is the first run's.
+/// work on the machine: that only ever adds time). The result is the first run's; only the
+/// first checkpoints (into `dir`), so that a repeat never starts from a checkpoint.
 fn timed<S: Study>(
     study: &S,
     case: &S::Case,
     progress: bool,
     repeat_until_s: f64,
     max_repeats: usize,
+    dir: Option<PathBuf>,
 ) -> Result<(S::Result, Cost), StudyError> {
     let cpu = || cpu_time::ProcessTime::try_now().map(|t| t.as_duration().as_secs_f64()).ok();
     let once = || -> Result<(S::Result, Cost), StudyError> {
@@ -132,7 +148,10 @@ fn timed<S: Study>(
         let cpu_s = cpu().zip(cpu0).map(|(b, a)| b - a);
         Ok((result, Cost { wall_s, threads: rayon::current_num_threads(), cpu_s, load: load_average(), repeats: 1 }))
     };
-    let (result, mut best) = once()?;
+    let (result, mut best) = match dir {
+        Some(dir) => run_dir::in_case(dir, once)?,
+        None => once()?,
+    };
     let (mut repeats, mut total) = (1, best.wall_s);
     while repeats < max_repeats && total < repeat_until_s {
         let (_, cost) = once()?;
@@ -260,13 +279,13 @@ mod tests {
     #[test]
     fn a_case_alone_is_repeated_and_keeps_the_first_result_and_the_fastest_time() {
         let study = Counting(AtomicUsize::new(0));
-        let (result, cost) = timed(&study, &"a".to_string(), false, 10.0, 3).unwrap();
+        let (result, cost) = timed(&study, &"a".to_string(), false, 10.0, 3, None).unwrap();
         assert_eq!((result, cost.repeats, study.0.load(Ordering::SeqCst)), (0, 3, 3));
         assert!(cost.wall_s < 0.025, "the fastest of the runs: {}", cost.wall_s);
         assert!(cost.cpu_s.is_some_and(|c| c >= 0.0));
         // Runs that took long enough are not repeated.
         let study = Counting(AtomicUsize::new(0));
-        assert_eq!(timed(&study, &"a".to_string(), false, 0.01, 3).unwrap().1.repeats, 1);
+        assert_eq!(timed(&study, &"a".to_string(), false, 0.01, 3, None).unwrap().1.repeats, 1);
     }
 
     #[test]

@@ -1,5 +1,5 @@
 //! Why a study failed, and the exit status each reason gives (SPEC 6: bad input 2,
-//! numerical trouble 1).
+//! numerical trouble 1, a signal 128 + its number).
 
 use flipmhd::error::InputError;
 use std::path::PathBuf;
@@ -23,6 +23,10 @@ pub enum StudyError {
     /// The study's folder could not be written. Exit 1.
     #[error("writing the study: {0}")]
     Io(#[from] std::io::Error),
+    /// SIGINT (2) or SIGTERM (15) stopped the running cases after a step, each with a
+    /// checkpoint in its run directory. Exit 128 + the signal.
+    #[error("interrupted by {}: the running cases wrote checkpoints under runs/; the same command continues them", crate::run::signal_name(*signal))]
+    Interrupted { signal: i32 },
 }
 
 impl StudyError {
@@ -31,6 +35,7 @@ impl StudyError {
         match self {
             StudyError::Input(_) | StudyError::Missing { .. } => 2,
             StudyError::Trouble(_) | StudyError::Numerical { .. } | StudyError::Io(_) => 1,
+            StudyError::Interrupted { signal } => 128 + signal,
         }
     }
 }

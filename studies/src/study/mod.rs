@@ -45,6 +45,7 @@ mod figure;
 pub mod fit;
 pub mod format;
 mod record_json;
+pub mod run_dir;
 pub mod sampled;
 mod simulate;
 mod store;

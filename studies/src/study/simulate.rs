@@ -1,13 +1,15 @@
 //! Running one case in memory: the only place the studies touch `Simulation`, so that a
-//! change of its API is one edit here.
+//! change of its API is one edit here (with the checkpoints of a long case in
+//! [`super::run_dir`]).
 
+use super::run_dir::{self, CaseRun};
 use super::StudyError;
 use crate::methods::backend;
-use flipmhd::backend::{BackendArrays, ParticleArrays};
+use flipmhd::backend::{Backend, BackendArrays, ParticleArrays};
 use flipmhd::error::InputError;
 use flipmhd::mesh::Mesh;
-use flipmhd::scene::{file, resolve, Settings};
-use flipmhd::simulation::{Event, History, Simulation, State};
+use flipmhd::scene::{file, resolve, Resolved, Settings};
+use flipmhd::simulation::{Ended, Event, History, Simulation, State};
 use serde_json::Value;
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
@@ -122,16 +124,44 @@ pub fn scenes_dir() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes")
 }
 
-/// Run one case to its end in memory, keeping its snapshots. Bad input is an error; a run
-/// stopped by numerical trouble comes back with `stopped` set.
-pub fn run_case(spec: &CaseSpec, progress: bool) -> Result<Run, StudyError> {
+/// The resolved scene of a case and its back end.
+fn prepare(spec: &CaseSpec) -> Result<(Resolved, Box<dyn Backend>), StudyError> {
     let path = scenes_dir().join(&spec.scene);
     let text = std::fs::read_to_string(&path).map_err(|e| InputError::new(format!("{}: {e}", path.display())))?;
     let f = file::parse(&spec.scene, &text, &spec.sets)?;
     let mut resolved = resolve(&f)?;
     let backend = backend(&mut resolved.settings)?;
+    Ok((resolved, backend))
+}
+
+/// Run one case to its end in memory, keeping its snapshots. Bad input is an error; a run
+/// stopped by numerical trouble comes back with `stopped` set. Inside a study case a long run
+/// checkpoints into the case's run directory and continues from it when run again
+/// ([`super::run_dir`]); SIGINT or SIGTERM stop it after a step with a checkpoint.
+pub fn run_case(spec: &CaseSpec, progress: bool) -> Result<Run, StudyError> {
+    if let Some(signal) = run_dir::stop_requested() {
+        return Err(StudyError::Interrupted { signal });
+    }
+    let (resolved, backend) = prepare(spec)?;
     let settings = resolved.settings.clone();
-    let mut sim = Simulation::new(resolved, backend)?;
+    let scene = crate::run::scene_text(&settings);
+    let mut checkpoints = CaseRun::open(spec)?;
+    let resumed = checkpoints.as_mut().and_then(|c| {
+        c.resume(&scene, |ck| {
+            let (resolved, backend) = prepare(spec)?;
+            Ok(Simulation::resume(resolved, backend, &ck.core, &ck.backend)?)
+        })
+    });
+    let (mut sim, mut snapshots) = match resumed {
+        Some(resumed) => resumed,
+        None => {
+            let sim = Simulation::new(resolved, backend)?;
+            if let Some(c) = &checkpoints {
+                c.check_room(&sim)?;
+            }
+            (sim, Vec::new())
+        }
+    };
     let bar = (progress && std::io::stderr().is_terminal()).then(|| {
         let b = indicatif::ProgressBar::new(1000);
         b.set_style(indicatif::ProgressStyle::with_template("{msg:32} [{bar:30}] {percent}% eta {eta}").expect("template"));
@@ -139,15 +169,29 @@ pub fn run_case(spec: &CaseSpec, progress: bool) -> Result<Run, StudyError> {
         b
     });
     let t_end = settings.t_end;
-    let mut snapshots = Vec::new();
-    let result = sim.run(&mut |event, s| match event {
-        Event::Snapshot(_) => snapshots.push(Snapshot::of(s)),
-        Event::Progress(t) => {
-            if let Some(b) = &bar {
-                b.set_position((1000.0 * t / t_end) as u64);
+    let result = loop {
+        let mut observe = |event, s: &State| match event {
+            Event::Snapshot(_) => snapshots.push(Snapshot::of(s)),
+            Event::Progress(t) => {
+                if let Some(b) = &bar {
+                    b.set_position((1000.0 * t / t_end) as u64);
+                }
             }
+        };
+        let mut due = |_: &State| run_dir::stop_requested().is_some() || checkpoints.as_ref().is_some_and(CaseRun::due);
+        match sim.run_until(&mut observe, &mut due) {
+            Ok(Ended::Paused) => {
+                if let Some(c) = checkpoints.as_mut() {
+                    c.save(&sim, &snapshots, &scene)?;
+                }
+                if let Some(signal) = run_dir::stop_requested() {
+                    return Err(StudyError::Interrupted { signal });
+                }
+            }
+            Ok(Ended::Finished) => break Ok(()),
+            Err(trouble) => break Err(trouble),
         }
-    });
+    };
     if let Some(b) = bar {
         b.finish_and_clear();
     }
