@@ -52,8 +52,22 @@ pub enum Marker {
     OpenCircle,
     Plus,
     Square,
+    /// A bound, never given automatically: a tick at the bound with an arrow towards where
+    /// the value lies. `UpperBound` points down (the value is below), `LowerBound` up; the
+    /// `Open` variants have an open arrowhead, for a second series of bounds in one colour.
+    UpperBound,
+    LowerBound,
+    OpenUpperBound,
+    OpenLowerBound,
     /// No marker.
     None,
+}
+
+impl Marker {
+    /// Is this one of the bound markers (an arrow)?
+    pub fn is_bound(self) -> bool {
+        matches!(self, Marker::UpperBound | Marker::LowerBound | Marker::OpenUpperBound | Marker::OpenLowerBound)
+    }
 }
 
 /// Markers given to series that do not choose one, in order.
@@ -124,6 +138,18 @@ impl<C, DB: DrawingBackend> Drawable<DB> for MarkerElement<C> {
             Marker::Plus => {
                 backend.draw_line((x - s - 1, y), (x + s + 1, y), &edge)?;
                 backend.draw_line((x, y - s - 1), (x, y + s + 1), &edge)
+            }
+            Marker::UpperBound | Marker::LowerBound | Marker::OpenUpperBound | Marker::OpenLowerBound => {
+                let dir = if matches!(self.marker, Marker::UpperBound | Marker::OpenUpperBound) { 1 } else { -1 };
+                let (tip, base) = (y + dir * (3 * s + 1), y + dir * (2 * s - 1));
+                backend.draw_line((x - s - 1, y), (x + s + 1, y), &edge)?;
+                backend.draw_line((x, y), (x, base), &edge)?;
+                let head = [(x, tip), (x + s, base), (x - s, base)];
+                if matches!(self.marker, Marker::UpperBound | Marker::LowerBound) {
+                    backend.fill_polygon(head.to_vec(), &fill)
+                } else {
+                    backend.draw_path(head.iter().chain(&head[..1]).copied().collect::<Vec<_>>(), &edge)
+                }
             }
             Marker::None => Ok(()),
         }

@@ -6,7 +6,7 @@ use std::io;
 use std::path::Path;
 
 use plotters::coord::Shift;
-use plotters::element::DottedPathElement;
+use plotters::element::{DottedPathElement, ErrorBar};
 use plotters::prelude::*;
 
 use super::axis::{Axis, Coord, Span};
@@ -34,13 +34,27 @@ pub struct Series {
     dash: Dash,
     marker: Option<Marker>,
     color: Option<usize>,
+    /// Standard errors of the points' y, drawn as error bars.
+    errors: Option<Vec<f64>>,
 }
 
 impl Series {
     /// Data drawn as a solid line with markers (an automatic marker unless [`Series::marker`]
     /// chooses one). Non-finite points are skipped and break the line.
     pub fn new(label: impl Into<String>, points: Vec<(f64, f64)>) -> Self {
-        Self { label: label.into(), points, kind: Kind::Data, dash: Dash::Solid, marker: None, color: None }
+        Self { label: label.into(), points, kind: Kind::Data, dash: Dash::Solid, marker: None, color: None, errors: None }
+    }
+
+    /// Upper bounds (the value lies below each point, e.g. a rate below twice its standard
+    /// error drawn as |rate| + 2 se): markers only, an arrow pointing down
+    /// ([`Marker::OpenUpperBound`] via [`Series::marker`] for a second series in one colour).
+    pub fn upper_bounds(label: impl Into<String>, points: Vec<(f64, f64)>) -> Self {
+        Self::points(label, points).marker(Marker::UpperBound)
+    }
+
+    /// Lower bounds (the value lies above each point): markers only, an arrow pointing up.
+    pub fn lower_bounds(label: impl Into<String>, points: Vec<(f64, f64)>) -> Self {
+        Self::points(label, points).marker(Marker::LowerBound)
     }
 
     /// Data drawn as markers only.
@@ -59,6 +73,20 @@ impl Series {
     pub fn stopped(label: impl Into<String>, xs: Vec<f64>) -> Self {
         let points = xs.into_iter().map(|x| (x, f64::NAN)).collect();
         Self { kind: Kind::Stopped, dash: Dash::None, marker: Some(Marker::Cross), ..Self::new(label, points) }
+    }
+
+    /// The same series with error bars: `se[k]` is the standard error of point k's y, drawn
+    /// as a bar from y - se to y + se (NaN: no bar). A point below twice its error is not a
+    /// measurement (issue 11): writing the plot refuses it; draw its bound
+    /// ([`Series::upper_bounds`]) instead.
+    pub fn errors(mut self, se: Vec<f64>) -> Self {
+        self.errors = Some(se);
+        self
+    }
+
+    /// The standard errors of the points' y, if the series has error bars.
+    pub fn y_errors(&self) -> Option<&[f64]> {
+        self.errors.as_deref()
     }
 
     /// The same series with line pattern `dash`.
@@ -147,20 +175,25 @@ impl LinePlot {
     }
 
     /// The data behind the plot as CSV: `series,kind,x,y` (kind is data, reference or
-    /// stopped; a stopped entry has an empty y).
+    /// stopped; a stopped entry has an empty y), and a last column `standard error` of y when
+    /// a series has error bars.
     pub fn csv(&self) -> String {
         let mut w = csv::Writer::from_writer(Vec::new());
-        let row = |w: &mut csv::Writer<Vec<u8>>, rec: [&str; 4]| w.write_record(rec).expect("CSV into memory");
-        row(&mut w, ["series", "kind", self.x.label(), self.y.label()]);
+        let with_errors = self.series.iter().any(|s| s.errors.is_some());
+        let row = |w: &mut csv::Writer<Vec<u8>>, rec: [&str; 5]| {
+            w.write_record(if with_errors { &rec[..] } else { &rec[..4] }).expect("CSV into memory")
+        };
+        row(&mut w, ["series", "kind", self.x.label(), self.y.label(), "standard error"]);
         for s in &self.series {
             let kind = match s.kind {
                 Kind::Data => "data",
                 Kind::Reference => "reference",
                 Kind::Stopped => "stopped",
             };
-            for &(x, y) in &s.points {
+            for (k, &(x, y)) in s.points.iter().enumerate() {
                 let y = if s.kind == Kind::Stopped { String::new() } else { format!("{y:e}") };
-                row(&mut w, [&s.label, kind, &format!("{x:e}"), &y]);
+                let se = s.errors.as_ref().and_then(|e| e.get(k)).map_or(String::new(), |e| format!("{e:e}"));
+                row(&mut w, [&s.label, kind, &format!("{x:e}"), &y, &se]);
             }
         }
         String::from_utf8(w.into_inner().expect("CSV into memory")).expect("CSV of UTF-8 text")
@@ -181,6 +214,7 @@ impl LinePlot {
         require_label(&self.title, "x axis", self.x.label())?;
         require_label(&self.title, "y axis", self.y.label())?;
         let looks = self.looks()?;
+        self.check_errors()?;
         let offsets = self.dodge(&looks);
         let xs = || self.series.iter().zip(&offsets).flat_map(|(s, dx)| s.points.iter().map(move |p| p.0 + dx));
         let x = self.x.span(xs());
@@ -194,7 +228,7 @@ impl LinePlot {
             .iter()
             .zip(&offsets)
             .filter(|(s, _)| s.kind != Kind::Stopped)
-            .flat_map(|(s, dx)| s.points.iter().filter(move |p| in_x(p.0 + dx)).map(|p| p.1));
+            .flat_map(|(s, dx)| bar_ends(s).filter(move |p| in_x(p.0 + dx)).flat_map(|p| [p.1, p.2, p.3]));
         let y = self.y.span(ys);
         let entries =
             self.series.iter().zip(&looks).map(|(s, look)| Entry { label: self.legend_label(s), look: *look }).collect::<Vec<_>>();
@@ -235,6 +269,31 @@ impl LinePlot {
             looks.push(look);
         }
         Ok(looks)
+    }
+
+    /// Error bars: one error per point, and no point below twice its error (a bound is drawn
+    /// as a bound, not as a point with a bar).
+    fn check_errors(&self) -> io::Result<()> {
+        for s in &self.series {
+            let Some(errors) = &s.errors else { continue };
+            if errors.len() != s.points.len() || s.kind != Kind::Data {
+                return Err(invalid_input(format!(
+                    "figure '{}': series '{}' has {} errors for {} points (error bars are for data series, one per point)",
+                    self.title,
+                    s.label,
+                    errors.len(),
+                    s.points.len()
+                )));
+            }
+            let below = s.points.iter().zip(errors).find(|(p, &se)| p.1.is_finite() && se.is_finite() && p.1.abs() < 2.0 * se);
+            if let Some((p, se)) = below {
+                return Err(invalid_input(format!(
+                    "figure '{}': series '{}' has y = {:e} at x = {:e} below twice its standard error {se:e}: draw it as a bound",
+                    self.title, s.label, p.1, p.0
+                )));
+            }
+        }
+        Ok(())
     }
 
     /// Sideways offsets on a categorical x axis: one slot per colour, so that the methods at
@@ -295,6 +354,9 @@ const Y_LABELS: usize = 10;
 /// markers every [`MARKER_SPACING`] pixels along its line.
 const MARK_EVERY_POINT: usize = 40;
 const MARKER_SPACING: u32 = 64;
+/// Width of an error bar's caps (pixels; plotters also rings the point with half of it, which
+/// the marker drawn over the bar covers).
+const ERROR_CAP: u32 = 6;
 /// Tick labels and axis descriptions.
 const TICK_FONT: u32 = 14;
 const DESC_FONT: u32 = 15;
@@ -408,6 +470,7 @@ impl Prepared<'_> {
         let shifted: Vec<(f64, f64)> = s.points.iter().map(|&(x, y)| (x + dx, y)).collect();
         let (runs, markers) = visible_parts(&shifted, (&self.x, &self.y));
         chart.draw_series(runs.iter().filter_map(|r| look.line_element(r.clone())))?;
+        self.draw_errors(chart, k)?;
         if look.marker == Marker::None {
             return Ok(());
         }
@@ -420,6 +483,25 @@ impl Prepared<'_> {
                 DottedPathElement::new(r, shift, MARKER_SPACING, move |at| MarkerElement { at, marker, color, size: MARKER_SIZE })
             }))?;
         }
+        Ok(())
+    }
+
+    /// The error bars of series `k` (plotters' `ErrorBar`, y - se to y + se, cut at the plot's
+    /// y range), drawn before its markers so that a filled marker sits on its bar.
+    fn draw_errors<DB: DrawingBackend>(&self, chart: &mut ChartContext<'_, DB, Cartesian2d<Coord, Coord>>, k: usize) -> DrawResult<(), DB> {
+        let s = &self.plot.series[k];
+        let (dx, color) = (self.offsets[k], self.looks[k].color);
+        let (x0, x1) = self.x.linear_bounds();
+        let (y0, y1) = self.y.linear_bounds();
+        let cut = |v: f64| self.y.value_at(self.y.to_linear(v).clamp(y0, y1));
+        let bars = bar_ends(s)
+            .map(|(x, y, lo, hi)| (x + dx, y, lo, hi))
+            .filter(|&(x, y, lo, hi)| {
+                let (tx, ty) = (self.x.to_linear(x), self.y.to_linear(y));
+                lo < hi && tx >= x0 && tx <= x1 && ty >= y0 && ty <= y1 && self.y.to_linear(lo).is_finite()
+            })
+            .map(|(x, y, lo, hi)| ErrorBar::new_vertical(x, cut(lo), y, cut(hi), ShapeStyle::from(color).stroke_width(1), ERROR_CAP));
+        chart.draw_series(bars)?;
         Ok(())
     }
 
@@ -478,6 +560,15 @@ impl Draw for Prepared<'_> {
         self.draw_chart(&plot)?;
         legend::draw(&legend_area, &self.entries, self.legend.0, LEFT as i32)
     }
+}
+
+/// Each finite point of `s` as (x, y, y - se, y + se); without errors (or where an error is
+/// not finite) the bar is the point itself.
+fn bar_ends(s: &Series) -> impl Iterator<Item = (f64, f64, f64, f64)> + '_ {
+    s.points.iter().enumerate().filter(|(_, p)| is_finite(**p)).map(|(k, &(x, y))| {
+        let se = s.errors.as_ref().and_then(|e| e.get(k)).copied().filter(|e| e.is_finite()).unwrap_or(0.0);
+        (x, y, y - se, y + se)
+    })
 }
 
 /// The visible parts of a series: clipped line runs (cut in the axes' linear space, so on a
@@ -593,6 +684,30 @@ mod tests {
         plot.write(&dir.join("map")).unwrap();
         let svg = std::fs::read_to_string(dir.join("map.svg")).unwrap();
         assert!(names.iter().all(|n| svg.contains(n)));
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn error_bars_widen_the_range_and_a_point_below_twice_its_error_is_refused() {
+        let rates = Series::new("rate", vec![(1.0, 1.0), (2.0, 2.0), (3.0, f64::NAN)]).errors(vec![0.25, 0.5, 1.0]);
+        let plot = LinePlot::new("t", Axis::linear("C (dimensionless)"), Axis::linear("rate (1/s)"))
+            .series(rates.clone())
+            .series(Series::upper_bounds("rate: upper bound (< 2 se)", vec![(4.0, 0.3)]).color(0));
+        let prepared = plot.prepare().unwrap();
+        assert!(prepared.y.hi >= 2.5 && prepared.y.lo <= 0.3, "the bars and the bound are inside the y range: {:?}", prepared.y);
+        assert!(prepared.looks[1].marker.is_bound() && !AUTO_MARKERS.iter().any(|m| m.is_bound()));
+        assert_eq!(plot.csv().lines().nth(1), Some("rate,data,1e0,1e0,2.5e-1"));
+        let dir = scratch_dir("errors");
+        plot.write(&dir.join("bars")).unwrap();
+        let svg = std::fs::read_to_string(dir.join("bars.svg")).unwrap();
+        assert!(svg.matches("<line").count() + svg.matches("<polyline").count() > 0);
+        let noise = LinePlot::new("t", Axis::linear("C (dimensionless)"), Axis::linear("rate (1/s)"))
+            .series(Series::new("rate", vec![(1.0, 1.0), (2.0, 6.6e-6)]).errors(vec![0.1, 1.3e-3]));
+        let err = noise.write(&dir.join("noise")).unwrap_err();
+        assert!(err.to_string().contains("below twice its standard error"), "{err}");
+        let short = LinePlot::new("t", Axis::linear("C (dimensionless)"), Axis::linear("rate (1/s)")).series(rates.errors(vec![0.1]));
+        assert_eq!(short.write(&dir.join("short")).unwrap_err().kind(), io::ErrorKind::InvalidInput);
+        assert_eq!(file_names(&dir), vec!["bars.png", "bars.svg"]);
         std::fs::remove_dir_all(&dir).unwrap();
     }
 
