@@ -195,12 +195,14 @@ fn render<S: Study>(study: &S, ctx: &Context, plan: &[S::Case]) -> Result<Report
     let (commit, date) = provenance();
     let wall: f64 = done.iter().map(|d| d.cost.wall_s).sum();
     let cost: Map<String, Value> = done.iter().map(|d| (d.id.clone(), json!(d.cost))).collect();
+    let mut findings = serde_json::to_value(&findings).expect("findings serialise");
+    super::format::mark_bounds(&mut findings);
     let summary = json!({
         "study": study.name(),
         "quick": ctx.quick,
         "commit": commit,
         "date": date,
-        "findings": serde_json::to_value(&findings).expect("findings serialise"),
+        "findings": findings,
         "claims": serde_json::to_value(&section.claims).expect("claims serialise"),
         "cost": cost,
     });

@@ -39,16 +39,26 @@ impl Figure {
     }
 
     /// The data behind the figure as a table: for a line plot the columns `<name>_x`,
-    /// `<name>_y` of each series (padded with NaN); for maps one row per cell
-    /// (panel, x, y, value at the cell centre).
+    /// `<name>_y` of each series, and `<name>_y_se` for a series with error bars (padded with
+    /// NaN); for maps one row per cell (panel, x, y, value at the cell centre).
     pub fn data(&self) -> Table {
         match &self.kind {
             Kind::Line { plot, columns } => {
                 let series = plot.all_series();
-                let header = columns.iter().flat_map(|n| [format!("{n}_x"), format!("{n}_y")]);
+                let header = columns.iter().zip(series).flat_map(|(n, s)| {
+                    let se = s.y_errors().map(|_| format!("{n}_y_se"));
+                    [format!("{n}_x"), format!("{n}_y")].into_iter().chain(se)
+                });
                 let len = series.iter().map(|s| s.data().len()).max().unwrap_or(0);
                 (0..len).fold(Table::new(header), |t, k| {
-                    let row: Vec<f64> = series.iter().flat_map(|s| s.data().get(k).map_or([f64::NAN, f64::NAN], |p| [p.0, p.1])).collect();
+                    let row: Vec<f64> = series
+                        .iter()
+                        .flat_map(|s| {
+                            let (x, y) = s.data().get(k).copied().unwrap_or((f64::NAN, f64::NAN));
+                            let se = s.y_errors().map(|e| e.get(k).copied().unwrap_or(f64::NAN));
+                            [x, y].into_iter().chain(se)
+                        })
+                        .collect();
                     t.numbers(&row)
                 })
             }
@@ -78,6 +88,39 @@ impl Figure {
     }
 }
 
+/// Points (x, y, se) of a fitted quantity, split as figures must show them (issue 11): the
+/// measurements (|y| at least twice se) with their errors, for a series with error bars (NaN
+/// where a point is a bound, so that a line breaks there), and the upper bounds |y| + 2 se of
+/// the others, for a series of bound markers (`Series::upper_bounds`).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Measured {
+    pub points: Vec<(f64, f64)>,
+    pub errors: Vec<f64>,
+    pub upper_bounds: Vec<(f64, f64)>,
+}
+
+impl Measured {
+    pub fn new(points: impl IntoIterator<Item = (f64, f64, f64)>) -> Measured {
+        let mut m = Measured::default();
+        for (x, y, se) in points {
+            if y.is_finite() && se.is_finite() && y.abs() < 2.0 * se {
+                m.points.push((x, f64::NAN));
+                m.errors.push(f64::NAN);
+                m.upper_bounds.push((x, y.abs() + 2.0 * se));
+            } else {
+                m.points.push((x, y));
+                m.errors.push(se);
+            }
+        }
+        m
+    }
+
+    /// Is there any measurement to draw?
+    pub fn any_measured(&self) -> bool {
+        self.points.iter().any(|p| p.1.is_finite())
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -90,11 +133,23 @@ mod tests {
         let fig = Figure::line(
             "f",
             LinePlot::new("", Axis::linear("t (s)"), Axis::linear("y (m)")),
-            vec![("a", Series::new("a", vec![(0.0, 1.0), (1.0, 2.0)])), ("b", Series::points("b", vec![(0.5, 3.0)]))],
+            vec![("a", Series::new("a", vec![(0.0, 1.0), (1.0, 2.0)])), ("b", Series::points("b", vec![(0.5, 3.0)]).errors(vec![0.5]))],
         );
         fig.write(&dir).unwrap();
         assert!(dir.join("f.png").is_file() && dir.join("f.svg").is_file());
-        assert_eq!(std::fs::read_to_string(dir.join("f.csv")).unwrap(), "a_x,a_y,b_x,b_y\n0e0,1e0,5e-1,3e0\n1e0,2e0,NaN,NaN\n");
+        assert_eq!(
+            std::fs::read_to_string(dir.join("f.csv")).unwrap(),
+            "a_x,a_y,b_x,b_y,b_y_se\n0e0,1e0,5e-1,3e0,5e-1\n1e0,2e0,NaN,NaN,NaN\n"
+        );
         let _ = std::fs::remove_dir_all(&dir);
+    }
+
+    #[test]
+    fn points_below_twice_their_error_become_upper_bounds() {
+        let m = Measured::new([(1.0, 0.25, 0.006), (2.0, 0.0094, 0.04), (3.0, f64::NAN, f64::NAN)]);
+        assert_eq!(m.points[0], (1.0, 0.25));
+        assert!(m.points[1].1.is_nan() && m.errors[1].is_nan() && m.points[2].1.is_nan());
+        assert_eq!(m.upper_bounds, vec![(2.0, 0.0094 + 0.08)]);
+        assert!(m.any_measured() && !Measured::new([(1.0, 0.0, 1.0)]).any_measured());
     }
 }

@@ -62,6 +62,41 @@ pub fn measured(value: f64, se: f64) -> String {
     }
 }
 
+/// The bound a value below twice its standard error is quoted as ("< 3e-6", as
+/// [`measured`] writes it); `None` for a measurement (|value| >= 2 se) or a value or error that
+/// is not finite.
+pub fn bound(value: f64, se: f64) -> Option<String> {
+    (value.is_finite() && se.is_finite() && value.abs() < 2.0 * se).then(|| measured(value, se))
+}
+
+/// Marks every value of a findings document that is below twice its standard error as a bound:
+/// beside an object's `value` with its `se` a key `bound`, beside a key `X` with its sibling
+/// `X_se` a key `X_bound`, holding the bound's text ([`bound`]). A study that knows a better
+/// bound (a lower bound of an inverse quantity, say) writes its own non-null `X_bound` and it is
+/// kept. The raw value stays beside its bound, for whoever recomputes from it.
+pub fn mark_bounds(v: &mut serde_json::Value) {
+    match v {
+        serde_json::Value::Object(o) => {
+            let marks: Vec<(String, String)> = o
+                .iter()
+                .filter_map(|(key, se)| {
+                    let name = if key == "se" { "value" } else { key.strip_suffix("_se")? };
+                    let mark = if key == "se" { "bound".to_string() } else { format!("{name}_bound") };
+                    let unmarked = o.get(&mark).is_none_or(serde_json::Value::is_null);
+                    let text = bound(o.get(name)?.as_f64()?, se.as_f64()?)?;
+                    unmarked.then_some((mark, text))
+                })
+                .collect();
+            for (mark, text) in marks {
+                o.insert(mark, serde_json::Value::String(text));
+            }
+            o.values_mut().for_each(mark_bounds);
+        }
+        serde_json::Value::Array(a) => a.iter_mut().for_each(mark_bounds),
+        _ => {}
+    }
+}
+
 /// x > 0 rounded up to one significant digit ("3e-6", "0.04", "200").
 fn round_up_1(x: f64) -> String {
     if !(x > 0.0) {
@@ -94,6 +129,21 @@ mod tests {
         assert_eq!(measured(-0.01, 0.02), "< 0.05");
         assert_eq!(measured(0.0, 0.5), "< 1");
         assert_eq!(measured(2.7e-6, 3.7e-4), "< 8e-4");
+    }
+
+    #[test]
+    fn findings_mark_their_bounds_and_keep_a_study_s_own() {
+        let mut v = serde_json::json!({
+            "sweep": [{"value": -4.5e-8, "se": 1.1e-6}, {"value": 2.6e-5, "se": 1.2e-6}],
+            "run": {"gamma": 6.6e-6, "gamma_se": 1.3e-3, "grid_rm": 3.8e5, "grid_rm_se": 7.4e7, "grid_rm_bound": 1870.0,
+                    "eta_num": 1e-9, "eta_num_se": 1e-8, "eta_num_bound": null, "speed": f64::NAN, "speed_se": 1.0},
+        });
+        mark_bounds(&mut v);
+        assert_eq!(v["sweep"][0]["bound"], "< 3e-6");
+        assert!(v["sweep"][1].get("bound").is_none());
+        assert_eq!((&v["run"]["gamma_bound"], &v["run"]["grid_rm_bound"]), (&"< 0.003".into(), &1870.0.into()));
+        assert_eq!(v["run"]["eta_num_bound"], "< 3e-8");
+        assert!(v["run"].get("speed_bound").is_none() && bound(0.5, 0.2).is_none() && bound(f64::NAN, 1.0).is_none());
     }
 
     #[test]

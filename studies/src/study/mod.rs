@@ -54,7 +54,7 @@ mod table;
 pub use claims::{claims_table, Agreement, Claim};
 pub use driver::{provenance, Mode, Shard, Typed};
 pub use error::StudyError;
-pub use figure::Figure;
+pub use figure::{Figure, Measured};
 pub use fit::log_slope;
 pub use format::{fixed, signed_pct};
 pub use sampled::{log_crossing, trapezoid};
