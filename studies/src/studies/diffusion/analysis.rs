@@ -48,6 +48,9 @@ pub struct WaveRun {
     /// U dx / eta_num (NaN at U = 0) and its standard error (relative: that of gamma).
     pub grid_rm: f64,
     pub grid_rm_se: f64,
+    /// The two-sigma lower bound of the grid Rm where the damping is not significant (an
+    /// inverse quantity: its bound is a lower one, not the framework's "< |x| + 2 se").
+    pub grid_rm_bound: Option<f64>,
     /// (omega_num - omega) / (k A): the relative error of the wave speed in the fluid frame,
     /// and its standard error (of the phase fit).
     pub speed_err: f64,
@@ -114,7 +117,7 @@ fn wave_run(wave: Wave, r: &WaveResult, cost: &Cost) -> WaveRun {
     let gamma = -slope;
     let eta_num = 2.0 * gamma / (K * K);
     let grid_rm = if wave.u > 0.0 { wave.u * wave.dx() / eta_num } else { f64::NAN };
-    WaveRun {
+    let run = WaveRun {
         wave,
         c: wave.courant(),
         gamma,
@@ -123,12 +126,14 @@ fn wave_run(wave: Wave, r: &WaveResult, cost: &Cost) -> WaveRun {
         eta_num_se: 2.0 * se / (K * K),
         grid_rm,
         grid_rm_se: (grid_rm * se / gamma).abs(),
+        grid_rm_bound: None,
         speed_err: -dphase / (K * ALFVEN),
         speed_err_se: dphase_se / (K * ALFVEN),
         steps: r.steps,
         wall_s: cost.wall_s,
         time_per_step: cost.wall_s / r.steps,
-    }
+    };
+    WaveRun { grid_rm_bound: (grid_rm.is_finite() && !run.significant()).then(|| run.grid_rm_bound_per_cell()), ..run }
 }
 
 /// The wave runs, found by what they are.
@@ -179,6 +184,7 @@ pub struct CbPoint {
     #[serde(rename = "C")]
     pub c: f64,
     pub c_b: f64,
+    #[serde(rename = "c_b_se")]
     pub se: f64,
 }
 

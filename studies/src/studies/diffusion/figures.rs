@@ -1,12 +1,13 @@
 //! The diffusion figures: grid Rm against C per mesh, c_B against C, eta_num against U, the
-//! resistive ladder, the RT doubling grid Rm and the RT growth rates against C. A value below
-//! twice its standard error is not drawn as a point: its two-sigma bound is, as a marker of
-//! its own legend entry (a triangle up for a lower bound, down for an upper one, or a cross for
-//! an upper bound on the finer mesh of eta_num's figure); runs that stopped are marked in the strip above the plot.
+//! resistive ladder, the RT doubling grid Rm and the RT growth rates against C. Fitted values
+//! carry error bars of one standard error. A value below twice its standard error is not drawn
+//! as a point: its two-sigma bound is, as an arrow of its own legend entry (up for a lower
+//! bound, down for an upper one; an open head for the second series of bounds in a colour);
+//! runs that stopped are marked in the strip above the plot.
 
 use super::analysis::Findings;
 use super::plan::{Method, ATWOOD, K, LADDER_U, METHODS, PAPER_ROW4, ROW3, ROW4};
-use crate::study::Figure;
+use crate::study::{Figure, Measured};
 use flipmhd::output::figures::{Axis, Dash, LinePlot, Marker, Series};
 use flipmhd::scene::generators::rt_growth_rate;
 
@@ -34,7 +35,10 @@ fn grid_rm(f: &Findings, n: usize) -> Figure {
     for m in METHODS {
         for (ui, &u) in f.plan.flows.iter().enumerate() {
             let mine = || g.points.iter().filter(|p| p.method == m && p.u == u);
-            let pts: Vec<(f64, f64)> = mine().map(|p| (p.c, if p.gamma > 2.0 * p.gamma_se { p.grid_rm } else { f64::NAN })).collect();
+            let sig = |p: &&super::analysis::GridRmPoint| p.gamma > 2.0 * p.gamma_se;
+            let pts: Vec<(f64, f64)> = mine().map(|p| (p.c, if sig(&p) { p.grid_rm } else { f64::NAN })).collect();
+            // The grid Rm's relative error is the damping's.
+            let errors = mine().map(|p| if sig(&p) { (p.grid_rm * p.gamma_se / p.gamma).abs() } else { f64::NAN }).collect();
             let bounds: Vec<(f64, f64)> =
                 mine().filter(|p| p.gamma <= 2.0 * p.gamma_se).map(|p| (p.c, p.grid_rm_two_sigma_bound)).collect();
             // Series and exact lie on the lumped curve: markers only, so the lumped line shows.
@@ -48,13 +52,13 @@ fn grid_rm(f: &Findings, n: usize) -> Figure {
                 _ => format!("{} U = {u}", m.name()),
             };
             if !bounds.is_empty() {
-                let marker = if ui == 0 { Marker::Triangle } else { Marker::OpenDiamond };
+                let marker = if ui == 0 { Marker::LowerBound } else { Marker::OpenLowerBound };
                 series.push((
                     format!("{}_u{u}_lower_bound", m.key()),
-                    Series::points(format!("{label}: lower bound (damping < 2 se)"), bounds).marker(marker).color(m.color()),
+                    Series::lower_bounds(format!("{label}: lower bound (damping < 2 se)"), bounds).marker(marker).color(m.color()),
                 ));
             }
-            series.push((format!("{}_u{u}", m.key()), Series::new(label, pts).dash(style).color(m.color())));
+            series.push((format!("{}_u{u}", m.key()), Series::new(label, pts).errors(errors).dash(style).color(m.color())));
         }
     }
     let (lo, hi) = C_RANGE;
@@ -80,8 +84,15 @@ fn double_interpolation(f: &Findings) -> Figure {
     for (k, c) in f.wave.double_interpolation.curves.iter().enumerate() {
         let style = if c.method == Method::Lumped { Dash::Solid } else { Dash::Dashed };
         let name = format!("{} n{} U{}", if c.method == Method::Lumped { "FLIP lumped" } else { "FLIP series" }, c.n, c.u);
-        let pts = c.points.iter().map(|p| (p.c, p.c_b)).collect();
-        series.push((format!("{}_n{}_u{}", c.method.key(), c.n, c.u), Series::new(name, pts).dash(style).color(k)));
+        let m = Measured::new(c.points.iter().map(|p| (p.c, p.c_b, p.se)));
+        let column = format!("{}_n{}_u{}", c.method.key(), c.n, c.u);
+        if !m.upper_bounds.is_empty() {
+            let bounds = Series::upper_bounds(format!("{name}: upper bound (< 2 se)"), m.upper_bounds.clone()).color(k);
+            series.push((format!("{column}_upper_bound"), bounds));
+        }
+        if m.any_measured() {
+            series.push((column, Series::new(name, m.points).errors(m.errors).dash(style).color(k)));
+        }
     }
     series.push(("paper".into(), Series::reference("paper, Eq. 28: 1/16", vec![(C_RANGE.0, 1.0 / 16.0), (C_RANGE.1, 1.0 / 16.0)])));
     let plot = LinePlot::new(
@@ -97,20 +108,20 @@ fn eta_num_vs_flow(f: &Findings) -> Figure {
     let mut series = Columns::new();
     for sw in &f.wave.sweep {
         let style = if sw.n == f.plan.meshes[0] { Dash::Dashed } else { Dash::Solid };
-        // Upper bounds: a triangle down on the coarsest mesh, a cross on the others.
-        let bound_marker = if sw.n == f.plan.meshes[0] { Marker::InvertedTriangle } else { Marker::Cross };
+        // Upper bounds: a filled arrowhead on the coarsest mesh, an open one on the others.
+        let bound_marker = if sw.n == f.plan.meshes[0] { Marker::UpperBound } else { Marker::OpenUpperBound };
         let label = format!("{} {} cells", sw.method.name(), sw.n);
-        let sig = |r: &&super::analysis::WaveRun| r.eta_num_est().significant();
-        let pts = sw.runs.iter().map(|r| (r.wave.u, if sig(&r) { r.eta_num } else { f64::NAN })).collect();
-        let bounds: Vec<(f64, f64)> =
-            sw.runs.iter().filter(|r| !sig(r)).map(|r| (r.wave.u, r.eta_num.abs() + 2.0 * r.eta_num_se)).collect();
-        if !bounds.is_empty() {
+        let m = Measured::new(sw.runs.iter().map(|r| (r.wave.u, r.eta_num, r.eta_num_se)));
+        if !m.upper_bounds.is_empty() {
             series.push((
                 format!("{}_n{}_upper_bound", sw.method.key(), sw.n),
-                Series::points(format!("{label}: upper bound (< 2 se)"), bounds).marker(bound_marker).color(sw.method.color()),
+                Series::upper_bounds(format!("{label}: upper bound (< 2 se)"), m.upper_bounds)
+                    .marker(bound_marker)
+                    .color(sw.method.color()),
             ));
         }
-        series.push((format!("{}_n{}", sw.method.key(), sw.n), Series::new(label, pts).dash(style).color(sw.method.color())));
+        let data = Series::new(label, m.points).errors(m.errors).dash(style).color(sw.method.color());
+        series.push((format!("{}_n{}", sw.method.key(), sw.n), data));
     }
     let plot = LinePlot::new(
         "Alfven wave at fixed dt = dx/8: eta_num = 2 gamma / k^2 against U",
@@ -231,7 +242,7 @@ fn rt_growth(f: &Findings) -> Figure {
     for (field, style) in [(ROW3, Dash::Solid), (ROW4, Dash::Dashed)] {
         for m in METHODS {
             let all = growth_points(f, m, field);
-            let pts: Vec<(f64, f64)> = all.iter().map(|p| (p.0, p.1)).filter(|p| p.1 < ATWOOD.sqrt()).collect();
+            let fits = Measured::new(all.iter().filter(|p| p.1 < ATWOOD.sqrt()).map(|p| (p.0, p.1, p.2.gamma_se)));
             let unstable: Vec<f64> = all.iter().filter(|p| p.2.unstable()).map(|p| p.2.rt.c).collect();
             if !unstable.is_empty() {
                 series.push((
@@ -239,10 +250,16 @@ fn rt_growth(f: &Findings) -> Figure {
                     Series::stopped(format!("{} (kA)^2/kg = {field}: stopped or grid-scale growth", m.name()), unstable).color(m.color()),
                 ));
             }
-            if !pts.is_empty() {
+            let label = format!("{} (kA)^2/kg = {field}", m.name());
+            if !fits.upper_bounds.is_empty() {
+                let marker = if field == ROW3 { Marker::UpperBound } else { Marker::OpenUpperBound };
+                let bounds = Series::upper_bounds(format!("{label}: upper bound (< 2 se)"), fits.upper_bounds.clone());
+                series.push((format!("{}_f{field}_upper_bound", m.key()), bounds.marker(marker).color(m.color())));
+            }
+            if fits.any_measured() {
                 series.push((
                     format!("{}_f{field}", m.key()),
-                    Series::new(format!("{} (kA)^2/kg = {field}", m.name()), pts).dash(style).color(m.color()),
+                    Series::new(label, fits.points).errors(fits.errors).dash(style).color(m.color()),
                 ));
             }
         }

@@ -118,7 +118,8 @@ fn wave_intro(f: &Findings) -> String {
          number of cells, where FLIP's particles sit at their starting offsets. At C = 1 every step moves one cell, for both \
          methods, and PPM's remap is an exact shift: its values there are named as such. Where the damping is within \
          two standard errors of zero the tables give the two-sigma bound (a grid Rm \"> ...\", an eta_num \"< ...\") and the \
-         figures draw that bound as a marker of its own legend entry instead of a point.\n\n",
+         figures draw that bound as an arrow of its own legend entry instead of a point; fitted values in the figures carry \
+         error bars of one standard error.\n\n",
         runs = f.runs,
         wall = f.wall_s,
         meshes = p.meshes,
@@ -587,13 +588,35 @@ fn claims(f: &Findings) -> Vec<Claim> {
     ]
 }
 
+/// Full-precision CSV cells ("1.2345e1").
+fn cells(v: &[f64]) -> Vec<String> {
+    v.iter().map(|x| format!("{x:e}")).collect()
+}
+
+/// A grid Rm as a CSV cell: the value, or its two-sigma lower bound "> ..." where the damping
+/// is below twice its error (the table builder bounds a value beside its `_se` column from
+/// above; an inverse quantity is bounded from below).
+fn rm_csv(rm: f64, lower_bound: Option<f64>) -> String {
+    lower_bound.map_or(format!("{rm:e}"), |b| format!("> {b:e}"))
+}
+
+/// A wave run's grid Rm per cell as a CSV cell.
+fn run_rm_csv(r: &WaveRun) -> String {
+    rm_csv(r.grid_rm_per_cell(), (!r.significant()).then(|| r.grid_rm_bound_per_cell()))
+}
+
 /// The data tables written beside the report.
 fn tables(f: &Findings) -> Vec<(String, Table)> {
     let mut v = vec![("wave_runs".to_string(), wave_runs(f))];
     for g in &f.wave.grid_rm {
         let t = g.points.iter().fold(
             Table::new(["method_0lumped_1series_2exact_3ppm", "U", "C", "gamma", "gamma_se", "grid_rm", "grid_rm_two_sigma_bound"]),
-            |t, p| t.numbers(&[p.method.code(), p.u, p.c, p.gamma, p.gamma_se, p.grid_rm, p.grid_rm_two_sigma_bound]),
+            |t, p| {
+                let mut row = cells(&[p.method.code(), p.u, p.c, p.gamma, p.gamma_se]);
+                row.push(rm_csv(p.grid_rm, (p.gamma <= 2.0 * p.gamma_se).then_some(p.grid_rm_two_sigma_bound)));
+                row.extend(cells(&[p.grid_rm_two_sigma_bound]));
+                t.row(row)
+            },
         );
         v.push((format!("grid_rm_n{}", g.n), t));
     }
@@ -641,7 +664,7 @@ fn wave_runs(f: &Findings) -> Table {
     ];
     f.wave.runs.iter().fold(Table::new(header), |t, r| {
         let w = &r.wave;
-        t.numbers(&[
+        let mut row = cells(&[
             w.method.code(),
             w.n as f64,
             w.u,
@@ -653,23 +676,41 @@ fn wave_runs(f: &Findings) -> Table {
             r.gamma_se,
             r.eta_num,
             r.eta_num_se,
-            r.grid_rm,
-            r.grid_rm_se,
-            r.speed_err,
-            r.speed_err_se,
-            r.steps,
-            w.t_end(),
-            w.cells_moved(),
-            r.wall_s,
-            r.time_per_step,
-        ])
+        ]);
+        row.push(rm_csv(r.grid_rm, r.grid_rm_bound));
+        row.extend(cells(&[r.grid_rm_se, r.speed_err, r.speed_err_se, r.steps, w.t_end(), w.cells_moved(), r.wall_s, r.time_per_step]));
+        t.row(row)
     })
 }
 
 fn sweep_table(f: &Findings) -> Table {
-    let header = ["method_0lumped_1series_2exact_3ppm", "cells_per_wavelength", "U", "dt", "eta_num", "gamma", "gamma_se", "speed_rel_err"];
+    let header = [
+        "method_0lumped_1series_2exact_3ppm",
+        "cells_per_wavelength",
+        "U",
+        "dt",
+        "eta_num",
+        "eta_num_se",
+        "gamma",
+        "gamma_se",
+        "speed_rel_err",
+        "speed_rel_err_se",
+    ];
     f.wave.sweep.iter().fold(Table::new(header), |t, s| {
-        s.runs.iter().fold(t, |t, r| t.numbers(&[s.method.code(), s.n as f64, r.wave.u, s.dt, r.eta_num, r.gamma, r.gamma_se, r.speed_err]))
+        s.runs.iter().fold(t, |t, r| {
+            t.numbers(&[
+                s.method.code(),
+                s.n as f64,
+                r.wave.u,
+                s.dt,
+                r.eta_num,
+                r.eta_num_se,
+                r.gamma,
+                r.gamma_se,
+                r.speed_err,
+                r.speed_err_se,
+            ])
+        })
     })
 }
 
@@ -682,12 +723,24 @@ fn ladder_csv(f: &Findings) -> Table {
         "eta",
         "gamma",
         "gamma_eta0",
+        "gamma_eta0_se",
         "gamma_added",
         "theory_eta_k2_over_2",
     ];
     f.wave.ladder.iter().fold(Table::new(header), |t, l| {
         l.rungs.iter().fold(t, |t, r| {
-            t.numbers(&[l.method.code(), l.n as f64, l.c, r.rm, r.eta, r.gamma, l.gamma_eta0, r.gamma_added, 0.5 * r.eta * K * K])
+            t.numbers(&[
+                l.method.code(),
+                l.n as f64,
+                l.c,
+                r.rm,
+                r.eta,
+                r.gamma,
+                l.gamma_eta0,
+                l.gamma_eta0_se,
+                r.gamma_added,
+                0.5 * r.eta * K * K,
+            ])
         })
     })
 }
@@ -707,19 +760,12 @@ fn grid_rm_csv(f: &Findings) -> Table {
         "time_per_step_ppm_over_lumped",
     ];
     f.wave.table.iter().fold(Table::new(header), |t, r| {
-        t.numbers(&[
-            r.n as f64,
-            r.u,
-            r.c,
-            r.lumped.grid_rm_per_cell(),
-            r.series.grid_rm_per_cell(),
-            r.exact.grid_rm_per_cell(),
-            r.ppm.grid_rm_per_cell(),
-            r.exact_over_lumped(),
-            r.cost_over_lumped(&r.exact),
-            r.cost_over_lumped(&r.series),
-            r.cost_over_lumped(&r.ppm),
-        ])
+        let mut row = cells(&[r.n as f64, r.u, r.c]);
+        row.extend([&r.lumped, &r.series, &r.exact, &r.ppm].map(run_rm_csv));
+        // The ratio only where both dampings are measurements.
+        let ratio = if r.exact.significant() && r.lumped.significant() { r.exact_over_lumped() } else { f64::NAN };
+        row.extend(cells(&[ratio, r.cost_over_lumped(&r.exact), r.cost_over_lumped(&r.series), r.cost_over_lumped(&r.ppm)]));
+        t.row(row)
     })
 }
 

@@ -4,7 +4,7 @@
 use super::analysis::{Findings, Rate};
 use super::plan::{Variant, KA, ROWS};
 use super::run::Frame;
-use crate::study::Figure;
+use crate::study::{Figure, Measured};
 use flipmhd::output::figures::{contour_lines, levels, Axis, ColorScale, Colormap, Dash, LinePlot, MapFigure, MapPanel, Marker, Series};
 
 /// Every figure of the rt report.
@@ -21,13 +21,23 @@ fn convergence(f: &Findings) -> Figure {
         for (m, marker) in [(Variant::Flip, Marker::Circle), (Variant::Ppm, Marker::OpenSquare)] {
             let entries: Vec<_> = f.resolution.iter().filter(|e| e.field == field && e.method == m).collect();
             let error = |rate: f64, e: &&super::analysis::Resolution| (e.ny as f64, (rate - e.theory_kprime).abs() / e.theory_kprime);
-            let runs = entries.iter().filter(|e| e.fit.enstrophy.measured()).map(|e| error(e.fit.enstrophy.value, e)).collect();
+            // The error's standard error is the rate's, relative to the theory.
+            let runs = Measured::new(entries.iter().filter(|e| e.fit.enstrophy.measured()).map(|e| {
+                let (ny, err) = error(e.fit.enstrophy.value, e);
+                (ny, err, e.fit.enstrophy.se / e.theory_kprime)
+            }));
             let discrete = entries.iter().map(|e| error(e.fit.discrete.unwrap_or(f64::NAN), e)).collect();
             let name = m.name().to_uppercase();
             let dash = if m == Variant::Flip { Dash::Solid } else { Dash::Dashed };
+            if !runs.upper_bounds.is_empty() {
+                let bounds =
+                    Series::upper_bounds(format!("{name} run, (kA)^2/kg = {field}: upper bound (< 2 se)"), runs.upper_bounds.clone());
+                let head = if m == Variant::Flip { Marker::UpperBound } else { Marker::OpenUpperBound };
+                series.push((format!("{}_row{}_upper_bound", m.name(), r + 1), bounds.marker(head).color(r)));
+            }
             series.push((
                 format!("{}_row{}", m.name(), r + 1),
-                Series::points(format!("{name} run, (kA)^2/kg = {field}"), runs).marker(marker).color(r),
+                Series::points(format!("{name} run, (kA)^2/kg = {field}"), runs.points).errors(runs.errors).marker(marker).color(r),
             ));
             series.push((
                 format!("{}_discrete_row{}", m.name(), r + 1),
@@ -71,9 +81,24 @@ fn resistivity(f: &Findings) -> Figure {
     let e_lo = etas.clone().fold(f64::INFINITY, f64::min) * 0.7;
     let e_hi = s.flip.iter().map(|p| p.0).fold(0.0f64, f64::max) * 1.4;
     let g0 = s.flip.first().map_or(f64::NAN, |p| p.1.value);
-    // eta > 0 on the log axis; a rate below twice its error is a bound, not a point.
-    let pos = |s: &[(f64, Rate)]| s.iter().filter(|p| p.0 > 0.0 && p.1.measured()).map(|p| (p.0, p.1.value)).collect::<Vec<_>>();
+    // eta > 0 on the log axis; a rate below twice its error is a bound (an arrow), not a point.
+    let fits = |s: &[(f64, Rate)]| Measured::new(s.iter().filter(|p| p.0 > 0.0).map(|p| (p.0, p.1.value, p.1.se)));
+    let (flip, flip_exact, ppm) = (fits(&s.flip), fits(&s.flip_exact), fits(&s.ppm));
     let hydro = super::analysis::theory(0.0, None);
+    let mut series = vec![
+        ("flip", Series::new("FLIP, lumped inverse", flip.points.clone()).errors(flip.errors.clone()).color(0)),
+        ("flip_exact", Series::new("FLIP, exact inverse", flip_exact.points.clone()).errors(flip_exact.errors.clone()).color(2)),
+        ("ppm", Series::new("PPM", ppm.points.clone()).errors(ppm.errors.clone()).color(1)),
+    ];
+    for (column, name, m, color) in [
+        ("flip_upper_bound", "FLIP, lumped", &flip, 0),
+        ("flip_exact_upper_bound", "FLIP, exact", &flip_exact, 2),
+        ("ppm_upper_bound", "PPM", &ppm, 1),
+    ] {
+        if !m.upper_bounds.is_empty() {
+            series.push((column, Series::upper_bounds(format!("{name}: upper bound (< 2 se)"), m.upper_bounds.clone()).color(color)));
+        }
+    }
     Figure::line(
         "numerical_resistivity",
         LinePlot::new(
@@ -81,17 +106,17 @@ fn resistivity(f: &Findings) -> Figure {
             Axis::log("eta (units of sqrt(g/k)/k)").range(e_lo, e_hi),
             Axis::linear("growth rate gamma / sqrt(kg) (enstrophy fit)").range(-0.02, 0.8),
         ),
-        vec![
-            ("flip", Series::new("FLIP, lumped inverse", pos(&s.flip)).color(0)),
-            ("flip_exact", Series::new("FLIP, exact inverse", pos(&s.flip_exact)).color(2)),
-            ("ppm", Series::new("PPM", pos(&s.ppm)).color(1)),
-            ("flip_eta0", Series::reference("FLIP lumped at eta = 0", vec![(e_lo, g0), (e_hi, g0)]).dash(Dash::Dashed).color(0)),
-            (
-                "flip_eta0_x2",
-                Series::reference("2 x FLIP lumped at eta = 0", vec![(e_lo, 2.0 * g0), (e_hi, 2.0 * g0)]).dash(Dash::Dashed).color(3),
-            ),
-            ("hydro", Series::reference("hydrodynamic (B = 0) theory", vec![(e_lo, hydro), (e_hi, hydro)])),
-        ],
+        series
+            .into_iter()
+            .chain([
+                ("flip_eta0", Series::reference("FLIP lumped at eta = 0", vec![(e_lo, g0), (e_hi, g0)]).dash(Dash::Dashed).color(0)),
+                (
+                    "flip_eta0_x2",
+                    Series::reference("2 x FLIP lumped at eta = 0", vec![(e_lo, 2.0 * g0), (e_hi, 2.0 * g0)]).dash(Dash::Dashed).color(3),
+                ),
+                ("hydro", Series::reference("hydrodynamic (B = 0) theory", vec![(e_lo, hydro), (e_hi, hydro)])),
+            ])
+            .collect(),
     )
 }
 

@@ -371,7 +371,8 @@ fn resistivity(f: &Findings) -> String {
     format!(
         "### Numerical resistivity\n\n\
          ![Resistivity scan](numerical_resistivity.png)\n\n\
-         The paper's estimate: the physical eta that doubles the 0.60 row's growth rate. The scan's runs start from {:.0e} \
+         (Error bars here and in the convergence figure: one standard error of the fit; a rate below twice its error would \
+         be drawn as an upper-bound arrow, not a point.) The paper's estimate: the physical eta that doubles the 0.60 row's growth rate. The scan's runs start from {:.0e} \
          sqrt(g/k) and are fitted on the fixed window [{}, {}] ended at the linear limit (no discrete theory includes a physical \
          resistivity), eta = 0 among them:\n\n{}\n\
          With FLIP's eta = 0 rate {}, the rate \
