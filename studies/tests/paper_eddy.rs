@@ -2,6 +2,7 @@
 //! the paper's 50 x 50 mesh and full revolution for the four runs of the figures, shorter
 //! ladders. Run in release mode: `cargo test --release -p flipmhd-studies --test paper_eddy`.
 
+use flipmhd_studies::studies::eddy::yardstick::{needed_mesh, reference, richardson, Estimate, Verdict, SAFETY};
 use flipmhd_studies::study::{execute, Context};
 use serde_json::Value;
 use std::path::PathBuf;
@@ -84,25 +85,91 @@ fn ppm_loses_more_of_the_symmetry_in_the_moving_frame() {
     }
 }
 
+fn f64s(v: &Value) -> Vec<f64> {
+    v.as_array().expect("array").iter().map(|x| x.as_f64().unwrap_or(f64::NAN)).collect()
+}
+
 #[test]
-fn ppm_needs_more_than_twice_the_grid_points() {
+fn the_references_come_from_the_ladders_finest_rungs() {
+    let (_, s) = study();
+    let refs = s["resolution"]["references"].as_array().expect("references");
+    assert_eq!(refs.len(), 4, "total heat, gain, peak, peak time");
+    for r in refs {
+        let estimates = r["estimates"].as_array().expect("estimates");
+        assert_eq!(estimates.len(), 4, "two methods, two frames");
+        for e in estimates {
+            let (ns, values) = (f64s(&e["ns"]), f64s(&e["values"]));
+            assert!(ns.len() >= 3 && ns.windows(2).all(|w| w[1] > w[0]), "rungs {ns:?}");
+            // Each estimate is the Richardson estimate of its own rungs, recomputed here.
+            let ns: Vec<usize> = ns.iter().map(|&n| n as usize).collect();
+            let again = richardson(&ns, &values);
+            let stored = &e["richardson"];
+            assert_eq!(stored["verdict"].as_str().unwrap() == "converged", again.converged(), "{e}");
+            assert!((stored["value"].as_f64().unwrap() - again.value).abs() <= 1e-12 * again.value.abs(), "{e}");
+        }
+        let value = r["value"].as_f64().expect("reference value");
+        let source = estimates.iter().find(|e| e["ladder"] == r["source"]).expect("the source is one of the ladders");
+        assert_eq!(source["richardson"]["value"].as_f64(), Some(value));
+        if r["converged"].as_bool() == Some(true) {
+            let p = r["order"].as_f64().unwrap();
+            assert!((0.5..=4.0).contains(&p), "order {p}");
+            let finest = source["richardson"]["finest"].as_f64().unwrap();
+            assert!((r["uncertainty"].as_f64().unwrap() - SAFETY * (value - finest).abs()).abs() < 1e-12 * value.abs());
+        }
+    }
+}
+
+#[test]
+fn grid_points_are_counted_against_the_reference_and_the_claim_follows() {
     let (_, s) = study();
     let n = num(s, &["mesh"]);
+    let refs = s["resolution"]["references"].as_array().unwrap();
+    let mut sound = true;
+    let mut ratios = Vec::new();
     for frame in ["stationary", "moving"] {
-        let r = &s["resolution"][frame];
-        // Matched on a finer mesh than sqrt(2) n, or not at all on the ladder.
-        if let Some(m) = r["match_integral"].as_f64() {
-            assert!((m / n).powi(2) > 2.0, "{frame}: PPM matches FLIP's heat and field energy already on {m} x {m}");
+        let lad = &s["resolution"][frame];
+        let (flip, ppm) = (lad["flip"].as_array().unwrap(), lad["ppm"].as_array().unwrap());
+        assert_eq!(num(&flip[0], &["n"]), n, "FLIP's ladder starts on the paper's mesh");
+        let mut needed: f64 = 0.0;
+        for a in lad["accuracy"].as_array().unwrap() {
+            let q = a["quantity"].as_str().unwrap();
+            let r = refs.iter().find(|r| r["quantity"] == q).expect("a reference per quantity");
+            let reference = num(r, &["value"]);
+            // FLIP's distance is from the reference, not from itself (it would be 0).
+            let d = (num(&flip[0], &[q]) - reference).abs();
+            assert!((num(a, &["flip_distance"]) - d).abs() <= 1e-12 * d, "{frame} {q}");
+            assert!(d > 0.0);
+            let dp: Vec<f64> = ppm.iter().map(|p| (num(p, &[q]) - reference).abs()).collect();
+            let ns: Vec<f64> = ppm.iter().map(|p| num(p, &["n"])).collect();
+            match a["needed_mesh"].as_f64() {
+                // The mesh lies between the last rung farther than FLIP and the first as close.
+                Some(m) => {
+                    let k = dp.iter().position(|&x| x <= d).expect("a rung as close as FLIP");
+                    assert!(m <= ns[k] + 1e-9 && (k == 0 || m > ns[k - 1]), "{frame} {q}: {m} vs {ns:?} {dp:?} {d}");
+                    needed = needed.max(m);
+                }
+                None => {
+                    assert!(dp.iter().all(|&x| x > d), "{frame} {q}: PPM reaches FLIP's distance {d} on the ladder {dp:?}");
+                    needed = f64::INFINITY;
+                }
+            }
+            sound &= a["reference_converged"].as_bool().unwrap() && a["flip_distance_resolved"].as_bool().unwrap();
+            assert_eq!(a["flip_distance_resolved"].as_bool().unwrap(), d > num(r, &["uncertainty"]));
         }
-        let ppm = r["ppm"].as_array().expect("ladder");
-        assert!(ppm.len() >= 3, "{frame}: ladder of {} meshes", ppm.len());
-        // On FLIP's own mesh PPM deposits clearly less heat.
-        let q = ppm[0]["ohmic_total_over_flip"].as_f64().unwrap();
-        assert!(q < 0.9, "{frame}: PPM's total heat on FLIP's mesh is {q:.2} of FLIP's");
-        // The total heat grows with the mesh.
-        let qs: Vec<f64> = ppm.iter().map(|p| p["ohmic_total_over_flip"].as_f64().unwrap()).collect();
-        assert!(qs.windows(2).all(|w| w[1] > w[0]), "{frame}: total heat along the ladder {qs:?}");
+        let stored = lad["needed_grid_point_ratio"].as_f64().unwrap_or(f64::INFINITY);
+        let ratio = (needed / n).powi(2);
+        assert!((stored - ratio).abs() <= 1e-9 * ratio || stored == ratio, "{frame}: {stored} vs {ratio}");
+        ratios.push(ratio);
     }
+    // The claim's verdict, recomputed from the counts and the yardstick's soundness.
+    let (lo, hi) = (ratios[0].min(ratios[1]), ratios[0].max(ratios[1]));
+    let expect = match (sound, lo > 2.0, hi > 2.0) {
+        (true, true, _) => "yes",
+        (true, false, true) | (false, true, _) => "partly",
+        _ => "no",
+    };
+    let claim = s["claims"].as_array().unwrap().iter().find(|c| c["statement"].as_str().unwrap().contains("grid points")).unwrap();
+    assert_eq!(claim["agree"].as_str().unwrap().to_lowercase(), expect, "{claim}");
 }
 
 #[test]
@@ -122,6 +189,7 @@ fn figures_data_and_claims_are_written() {
         "frame_difference",
         "symmetry_error",
         "resolution_totals",
+        "resolution_error",
         "resolution_heating_stationary",
         "resolution_heating_moving",
     ];
@@ -131,7 +199,7 @@ fn figures_data_and_claims_are_written() {
             assert!(p.is_file() && std::fs::metadata(&p).unwrap().len() > 100, "missing or empty {}", p.display());
         }
     }
-    for table in ["mesh_sensitivity", "frame_difference", "symmetry_error", "resolution_ladder"] {
+    for table in ["mesh_sensitivity", "frame_difference", "symmetry_error", "resolution_ladder", "references"] {
         assert!(dir.join(format!("{table}.csv")).is_file(), "missing {table}.csv");
     }
     let report = std::fs::read_to_string(dir.join("REPORT.md")).unwrap();
@@ -150,4 +218,78 @@ fn figures_data_and_claims_are_written() {
         assert!((num(s, &["runs", run, "t_end"]) - 12.5).abs() < 1e-9, "{run} did not finish the revolution");
     }
     assert!(num(s, &["particles_inside_eddy"]) > 1000.0);
+}
+
+// The yardstick on synthetic ladders (no runs).
+
+const LADDER: [usize; 5] = [50, 71, 100, 141, 200];
+
+fn synthetic(q: f64, c: f64, p: f64) -> Vec<f64> {
+    LADDER.iter().map(|&n| q + c * (n as f64).powf(-p)).collect()
+}
+
+#[test]
+fn richardson_recovers_a_known_order_and_limit_on_unequal_ratios() {
+    for (p, c) in [(1.0, 2.0), (1.5, -3.0), (2.0, 40.0), (3.0, 1e3)] {
+        let r = richardson(&LADDER, &synthetic(5e-4, c, p));
+        assert_eq!(r.verdict, Verdict::Converged, "p = {p}");
+        assert!((r.order.unwrap() - p).abs() < 1e-9, "p = {p}: {:?}", r.order);
+        assert!((r.order_coarser.unwrap() - p).abs() < 1e-9);
+        assert!((r.value - 5e-4).abs() < 1e-12 * (1.0 + c.abs()), "p = {p}: {}", r.value);
+        // The uncertainty covers the distance of the finest rung from the limit.
+        assert!(r.uncertainty >= (r.finest - 5e-4).abs());
+    }
+}
+
+#[test]
+fn ladders_that_do_not_converge_say_so() {
+    // Oscillating: the last two changes have opposite signs.
+    let r = richardson(&LADDER, &[1.0, 1.2, 1.1, 1.3, 1.2]);
+    assert_eq!(r.verdict, Verdict::NotMonotone);
+    assert_eq!((r.value, r.uncertainty), (1.2, (1.2_f64 - 1.3).abs()));
+    // Growing changes (an order <= 0).
+    assert_eq!(richardson(&LADDER, &[1.0, 1.1, 1.2, 1.4, 1.8]).verdict, Verdict::NotContracting);
+    // Monotone and contracting, but far too fast to be an order of these schemes.
+    let r = richardson(&LADDER, &synthetic(1.0, 1e6, 7.0));
+    assert_eq!(r.verdict, Verdict::OrderOutOfRange);
+    assert!((r.order.unwrap() - 7.0).abs() < 1e-3);
+    assert_eq!(richardson(&LADDER[..2], &[1.0, 2.0]).verdict, Verdict::TooFewRungs);
+    // A stopped rung (NaN) is left out: three finite rungs remain.
+    let mut v = synthetic(2.0, 1.0, 2.0);
+    v[4] = f64::NAN;
+    let r = richardson(&LADDER, &v);
+    assert!(r.converged() && (r.value - 2.0).abs() < 1e-12);
+}
+
+fn estimate(name: &str, values: Vec<f64>) -> Estimate {
+    Estimate { ladder: name.into(), ns: LADDER.to_vec(), richardson: richardson(&LADDER, &values), values }
+}
+
+#[test]
+fn the_reference_is_the_tightest_converged_estimate_or_flagged() {
+    let slow = estimate("slow", synthetic(1.0, -30.0, 1.0));
+    let fast = estimate("fast", synthetic(1.001, 200.0, 2.0));
+    let wild = estimate("wild", vec![0.2, 0.9, 0.5, 1.4, 0.8]);
+    let r = reference("q", vec![slow.clone(), wild.clone(), fast.clone()]);
+    assert!(r.converged && r.source == "fast" && (r.value - 1.001).abs() < 1e-9, "{r:?}");
+    assert!((r.spread.unwrap() - 0.001).abs() < 1e-9);
+    // No converged ladder: the finest rung of the calmest one, not converged.
+    let calm = estimate("calm", vec![0.5, 0.8, 0.7, 0.95, 0.9]);
+    let r = reference("q", vec![wild, calm]);
+    assert!(!r.converged && r.source == "calm" && r.value == 0.9 && (r.uncertainty - 0.05).abs() < 1e-12, "{r:?}");
+}
+
+#[test]
+fn grid_points_needed_are_measured_against_the_reference() {
+    // Distances from the reference 1: 20 / N (first order), 0.4 on 50 x 50, 0.2 on 100 x 100.
+    let values: Vec<f64> = LADDER.iter().map(|&n| 1.0 - 20.0 / n as f64).collect();
+    // A target met exactly on a rung, one between rungs, one on the coarsest, one beyond.
+    assert!((needed_mesh(&LADDER, &values, 1.0, 0.2).unwrap() - 100.0).abs() < 1e-9);
+    let n = needed_mesh(&LADDER, &values, 1.0, 0.15).unwrap();
+    assert!((n - 20.0 / 0.15).abs() < 0.5, "{n}");
+    assert_eq!(needed_mesh(&LADDER, &values, 1.0, 0.5), Some(50.0));
+    assert_eq!(needed_mesh(&LADDER, &values, 1.0, 0.01), None);
+    // Against a different yardstick the answer changes: measured against the 100 x 100 rung
+    // (0.8) the coarsest rungs look closer than they are.
+    assert!(needed_mesh(&LADDER, &values, 0.8, 0.15).unwrap() < 90.0);
 }

@@ -3,8 +3,9 @@
 //! runs' cost and stay out of the serialised findings.
 
 use super::maps::Maps;
-use super::plan::{Case, Method, Plan, Role, SNAPSHOTS, TIME_GRID, TOLERANCE};
+use super::plan::{Case, Method, Plan, Role, FRAMES, SNAPSHOTS, TIME_GRID};
 use super::run::{CaseResult, FlipSetup, RunNumbers, RunStats};
+use super::yardstick::{self, Estimate, Reference};
 use crate::study::Done;
 use serde::Serialize;
 
@@ -62,89 +63,154 @@ impl FrameStats {
     }
 }
 
-/// A PPM rung of the accuracy-per-grid-point ladder against FLIP on the paper's mesh.
+/// The quantities measured on every rung of the resolution ladders: key (as in
+/// [`RunNumbers`]) and name. Each has its own reference.
+pub const QUANTITIES: [(&str, &str); 4] = [
+    ("ohmic_total", "total heat Q = ∫H dt"),
+    ("e_mag_gain_mean", "time-mean field-energy gain"),
+    ("ohmic_peak", "peak heating H"),
+    ("ohmic_peak_time", "time of peak heating"),
+];
+/// The quantities that define accuracy in the grid-points comparison (Sec. V): the total heat
+/// and the field-energy gain, both lowered by numerical diffusion.
+pub const ACCURACY: [usize; 2] = [0, 1];
+
+/// Quantity `k` of [`QUANTITIES`] of a run.
+pub fn quantity(n: &RunNumbers, k: usize) -> f64 {
+    match k {
+        0 => n.ohmic_total,
+        1 => n.e_mag_gain_mean,
+        2 => n.ohmic_peak,
+        _ => n.ohmic_peak_time,
+    }
+}
+
+/// A rung of a resolution ladder.
 #[derive(Clone, Debug, Serialize)]
 pub struct LadderRung {
     #[serde(flatten)]
     pub numbers: RunNumbers,
-    pub ohmic_history_l2_vs_flip: f64,
-    pub e_mag_history_l2_vs_flip: f64,
-    pub ohmic_total_over_flip: f64,
-    pub e_mag_gain_over_flip: f64,
+    /// Relative L2 difference of H(t) and e_mag(t) against the finest rung of the same ladder
+    /// (whether the histories converge pointwise).
+    pub ohmic_history_l2_vs_finest: f64,
+    pub e_mag_history_l2_vs_finest: f64,
     /// Wall time (s; cost).
     #[serde(skip)]
     pub wall_s: f64,
 }
 
-/// One frame of the accuracy-per-grid-point ladder.
+fn rungs(stats: &[&RunStats]) -> Vec<LadderRung> {
+    let finest = stats.last().expect("a ladder has rungs");
+    stats
+        .iter()
+        .map(|s| LadderRung {
+            numbers: s.numbers.clone(),
+            ohmic_history_l2_vs_finest: history_difference(&s.ohmic_on_grid, &finest.ohmic_on_grid),
+            e_mag_history_l2_vs_finest: history_difference(&s.e_mag_on_grid, &finest.e_mag_on_grid),
+            wall_s: s.wall_s,
+        })
+        .collect()
+}
+
+/// One accuracy quantity of one frame against its reference: FLIP's distance on the paper's
+/// mesh, PPM's on each rung, and the mesh on which PPM's distance falls to FLIP's.
+#[derive(Clone, Debug, Serialize)]
+pub struct Accuracy {
+    pub quantity: String,
+    pub reference: f64,
+    pub reference_converged: bool,
+    pub flip_distance: f64,
+    /// FLIP's distance over the reference value.
+    pub flip_distance_relative: f64,
+    /// Whether FLIP's distance exceeds the reference's uncertainty (else the yardstick cannot
+    /// tell FLIP's error apart from its own).
+    pub flip_distance_resolved: bool,
+    pub ppm_distance: Vec<f64>,
+    /// Cells across on which PPM reaches FLIP's distance (log-log between rungs; the coarsest
+    /// rung if PPM is already there); `None`: beyond the ladder.
+    pub needed_mesh: Option<f64>,
+    pub needed_grid_point_ratio: Option<f64>,
+}
+
+fn accuracy(r: &Reference, flip: &RunNumbers, ppm: &[LadderRung], k: usize, base: f64) -> Accuracy {
+    let d = (quantity(flip, k) - r.value).abs();
+    let ns: Vec<usize> = ppm.iter().map(|p| p.numbers.n).collect();
+    let values: Vec<f64> = ppm.iter().map(|p| quantity(&p.numbers, k)).collect();
+    let needed = yardstick::needed_mesh(&ns, &values, r.value, d);
+    Accuracy {
+        quantity: QUANTITIES[k].0.to_string(),
+        reference: r.value,
+        reference_converged: r.converged,
+        flip_distance: d,
+        flip_distance_relative: d / r.value.abs(),
+        flip_distance_resolved: d > r.uncertainty,
+        ppm_distance: values.iter().map(|q| (q - r.value).abs()).collect(),
+        needed_mesh: needed,
+        needed_grid_point_ratio: needed.map(|n| (n / base).powi(2)),
+    }
+}
+
+/// One frame of the resolution ladders.
 #[derive(Clone, Debug, Serialize)]
 pub struct Ladder {
-    pub flip: RunNumbers,
-    pub flip_fine: RunNumbers,
+    /// FLIP's and PPM's rungs, the paper's mesh first.
+    pub flip: Vec<LadderRung>,
     pub ppm: Vec<LadderRung>,
-    pub match_pointwise: Option<usize>,
-    pub match_integral: Option<usize>,
-    pub match_integral_grid_point_ratio: Option<f64>,
-    pub equal_ohmic_total_mesh: Option<f64>,
-    pub equal_ohmic_total_grid_point_ratio: Option<f64>,
-    pub equal_e_mag_gain_mesh: Option<f64>,
-    pub equal_e_mag_gain_grid_point_ratio: Option<f64>,
-    /// The meshes (cells across), FLIP's mesh first.
+    /// Per accuracy quantity ([`ACCURACY`]).
+    pub accuracy: Vec<Accuracy>,
+    /// The mesh PPM needs for FLIP's accuracy in every accuracy quantity (the largest of
+    /// them) and its grid points over the paper's mesh; `None`: beyond the ladder.
+    pub needed_mesh: Option<f64>,
+    pub needed_grid_point_ratio: Option<f64>,
+    /// The rungs' heating histories (figures only).
     #[serde(skip)]
-    pub ns: Vec<usize>,
-    /// FLIP's runs (paper's mesh, fine mesh) and the rungs' heating histories (figures only).
-    #[serde(skip)]
-    pub flip_stats: [RunStats; 2],
+    pub flip_stats: Vec<RunStats>,
     #[serde(skip)]
     pub ppm_stats: Vec<RunStats>,
 }
 
 impl Ladder {
-    fn build(flip: &RunStats, fine: &RunStats, ppm: &[&RunStats]) -> Ladder {
-        let ns: Vec<usize> = ppm.iter().map(|s| s.numbers.n).collect();
-        let rungs: Vec<LadderRung> = ppm
-            .iter()
-            .map(|s| LadderRung {
-                numbers: s.numbers.clone(),
-                ohmic_history_l2_vs_flip: history_difference(&s.ohmic_on_grid, &flip.ohmic_on_grid),
-                e_mag_history_l2_vs_flip: history_difference(&s.e_mag_on_grid, &flip.e_mag_on_grid),
-                ohmic_total_over_flip: s.numbers.ohmic_total / flip.numbers.ohmic_total,
-                e_mag_gain_over_flip: s.numbers.e_mag_gain_mean / flip.numbers.e_mag_gain_mean,
-                wall_s: s.wall_s,
-            })
-            .collect();
-        let q: Vec<f64> = rungs.iter().map(|r| r.ohmic_total_over_flip).collect();
-        let g: Vec<f64> = rungs.iter().map(|r| r.e_mag_gain_over_flip).collect();
-        let pointwise =
-            rungs.iter().position(|r| r.ohmic_history_l2_vs_flip < TOLERANCE && r.e_mag_history_l2_vs_flip < TOLERANCE).map(|k| ns[k]);
-        let integral = (0..ns.len()).find(|&k| q[k] >= 1.0 - TOLERANCE && g[k] >= 1.0 - TOLERANCE).map(|k| ns[k]);
-        let base = flip.numbers.n as f64;
-        let (equal_q, equal_gain) = (crossing(&ns, &q), crossing(&ns, &g));
+    fn build(flip: &[&RunStats], ppm: &[&RunStats], references: &[Reference]) -> Ladder {
+        let (flip_rungs, ppm_rungs) = (rungs(flip), rungs(ppm));
+        let base = flip[0].numbers.n as f64;
+        let accuracy: Vec<Accuracy> = ACCURACY.iter().map(|&k| accuracy(&references[k], &flip[0].numbers, &ppm_rungs, k, base)).collect();
+        let needed = accuracy.iter().try_fold(0.0_f64, |m, a| a.needed_mesh.map(|n| m.max(n)));
         Ladder {
-            flip: flip.numbers.clone(),
-            flip_fine: fine.numbers.clone(),
-            ppm: rungs,
-            match_pointwise: pointwise,
-            match_integral: integral,
-            match_integral_grid_point_ratio: integral.map(|n| (n as f64 / base).powi(2)),
-            equal_ohmic_total_mesh: equal_q,
-            equal_ohmic_total_grid_point_ratio: equal_q.map(|n| (n / base).powi(2)),
-            equal_e_mag_gain_mesh: equal_gain,
-            equal_e_mag_gain_grid_point_ratio: equal_gain.map(|n| (n / base).powi(2)),
-            ns,
-            flip_stats: [flip.clone(), fine.clone()],
+            flip: flip_rungs,
+            ppm: ppm_rungs,
+            accuracy,
+            needed_mesh: needed,
+            needed_grid_point_ratio: needed.map(|n| (n / base).powi(2)),
+            flip_stats: flip.iter().map(|s| (*s).clone()).collect(),
             ppm_stats: ppm.iter().map(|s| (*s).clone()).collect(),
         }
     }
 
-    /// Grid points PPM needs relative to FLIP's mesh: the match, or at least the finest rung.
-    pub fn points_ratio(&self) -> (f64, bool) {
-        let base = self.flip.n as f64;
-        match self.match_integral {
-            Some(n) => ((n as f64 / base).powi(2), true),
-            None => ((*self.ns.last().unwrap_or(&0) as f64 / base).powi(2), false),
-        }
+    /// The meshes of a method's rungs.
+    pub fn meshes(&self, method: Method) -> Vec<usize> {
+        let r = if method == Method::Flip { &self.flip } else { &self.ppm };
+        r.iter().map(|r| r.numbers.n).collect()
     }
+}
+
+/// The references of every quantity from the four ladders (`stats[method][frame]`, rungs
+/// increasing).
+fn references(stats: &[[Vec<&RunStats>; 2]; 2]) -> Vec<Reference> {
+    (0..QUANTITIES.len())
+        .map(|k| {
+            let estimates = [(Method::Flip, 0), (Method::Flip, 1), (Method::Ppm, 0), (Method::Ppm, 1)]
+                .into_iter()
+                .map(|(m, frame)| {
+                    let rungs = &stats[m as usize][frame];
+                    let ns: Vec<usize> = rungs.iter().map(|s| s.numbers.n).collect();
+                    let values: Vec<f64> = rungs.iter().map(|s| quantity(&s.numbers, k)).collect();
+                    let name = format!("{} {}", if m == Method::Flip { "FLIP" } else { "PPM" }, FRAMES[frame].0);
+                    Estimate { ladder: name, richardson: yardstick::richardson(&ns, &values), ns, values }
+                })
+                .collect();
+            yardstick::reference(QUANTITIES[k].0, estimates)
+        })
+        .collect()
 }
 
 /// Relative L2 difference of a history against a reference, both on the common time grid.
@@ -156,22 +222,6 @@ pub fn history_difference(a: &[f64], r: &[f64]) -> f64 {
         n += q * q;
     }
     (d / n).sqrt()
-}
-
-/// The mesh (cells across, interpolated linearly in log N against log of the ratio) at which
-/// an increasing ratio first reaches 1; `None` if it stays below on the ladder.
-fn crossing(ns: &[usize], ratio: &[f64]) -> Option<f64> {
-    if ratio.first().is_some_and(|&r| r >= 1.0) {
-        return Some(ns[0] as f64);
-    }
-    for k in 1..ns.len() {
-        let (r0, r1) = (ratio[k - 1], ratio[k]);
-        if r0 < 1.0 && r1 >= 1.0 && r0 > 0.0 {
-            let f = (1.0 / r0).ln() / (r1 / r0).ln();
-            return Some(((ns[k - 1] as f64).ln() + f * ((ns[k] as f64) / ns[k - 1] as f64).ln()).exp());
-        }
-    }
-    None
 }
 
 /// The frame difference and symmetry series of the main runs.
@@ -187,9 +237,10 @@ pub struct Series {
 
 #[derive(Clone, Debug, Serialize)]
 pub struct Resolution {
-    pub tolerance: f64,
     pub ladder: Vec<usize>,
-    pub flip_fine_mesh: usize,
+    pub flip_ladder: Vec<usize>,
+    /// Per quantity of [`QUANTITIES`]: the reference, with every ladder's estimate.
+    pub references: Vec<Reference>,
     pub stationary: Ladder,
     pub moving: Ladder,
 }
@@ -329,13 +380,20 @@ pub fn analyse(done: &[Done<Case, CaseResult>]) -> Findings {
     let plan = Plan::new(quick);
     let of = |role: Role| done.iter().filter(move |d| d.case.role == role).map(|d| &d.result);
     let main = of(Role::Main).next().expect("the main case is planned");
-    let fine = of(Role::Fine).next().expect("FLIP's fine case is planned");
     let times = main.times.clone();
     let st = &main.runs;
-    let ladder = |frame: usize| {
-        let rungs: Vec<&RunStats> = std::iter::once(&st[2 + frame]).chain(of(Role::Ladder).map(|r| &r.runs[frame])).collect();
-        Ladder::build(&st[frame], &fine.runs[frame], &rungs)
+    // stats[method][frame]: the ladder's runs, the paper's mesh first, then by mesh.
+    let ladder_runs = |method: Method, role: Role, frame: usize| {
+        let mut v: Vec<&RunStats> = std::iter::once(&st[2 * method as usize + frame]).chain(of(role).map(|r| &r.runs[frame])).collect();
+        v.sort_by_key(|s| s.numbers.n);
+        v
     };
+    let stats = [Method::Flip, Method::Ppm].map(|m| {
+        let role = if m == Method::Flip { Role::Fine } else { Role::Ladder };
+        [0, 1].map(|frame| ladder_runs(m, role, frame))
+    });
+    let refs = references(&stats);
+    let ladder = |frame: usize| Ladder::build(&stats[0][frame], &stats[1][frame], &refs);
     let mut sens: Vec<FrameStats> = std::iter::once(main).chain(of(Role::Sensitivity)).map(FrameStats::of).collect();
     sens.sort_by_key(|f| f.n);
     let stopped = done
@@ -363,11 +421,11 @@ pub fn analyse(done: &[Done<Case, CaseResult>]) -> Findings {
         mesh_sensitivity: sens,
         series: series(main),
         resolution: Resolution {
-            tolerance: TOLERANCE,
             ladder: plan.ladder.clone(),
-            flip_fine_mesh: plan.fine,
+            flip_ladder: plan.flip_ladder.clone(),
             stationary: ladder(0),
             moving: ladder(1),
+            references: refs,
         },
         flip_setup: main.flip_setup.clone(),
         stopped,

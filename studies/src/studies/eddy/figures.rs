@@ -1,9 +1,9 @@
 //! The eddy figures: the paper's maps (Figs. 9-13, 16, 17), heating histories (Figs. 14, 15,
 //! 18-19), the frame difference and symmetry error over time, and the resolution ladder.
 
-use super::analysis::{Findings, Ladder};
+use super::analysis::{quantity, Findings, Ladder, ACCURACY};
 use super::maps::{FieldPanel, LinePanel, Maps, ParticlePanel};
-use super::plan::{FRAMES, PAPER_PEAK_TIME, TOLERANCE};
+use super::plan::{FRAMES, PAPER_PEAK_TIME};
 use super::run::RunStats;
 use crate::frames::Layout;
 use crate::study::Figure;
@@ -24,6 +24,7 @@ pub fn figures(f: &Findings) -> Vec<Figure> {
     v.push(frame_difference(f, &mesh));
     v.push(symmetry(f, &mesh));
     v.push(resolution_totals(f));
+    v.push(resolution_error(f));
     v
 }
 
@@ -206,15 +207,18 @@ fn heating_figures(f: &Findings, mesh: &str) -> Vec<Figure> {
 
 fn resolution_heating(frame: usize, lad: &Ladder) -> Figure {
     let name = FRAMES[frame].0;
-    let [flip, fine] = &lad.flip_stats;
-    let mut curves = vec![
-        (format!("FLIP {0} x {0}", flip.numbers.n), flip, Dash::Solid, 0),
-        (format!("FLIP {0} x {0}", fine.numbers.n), fine, Dash::Dashed, 0),
-    ];
-    for (k, r) in lad.ppm_stats.iter().enumerate() {
-        curves.push((format!("PPM {0} x {0}", r.numbers.n), r, Dash::Solid, k + 1));
+    let mut curves = Vec::new();
+    for (method, stats, dash) in [("FLIP", &lad.flip_stats, Dash::Solid), ("PPM", &lad.ppm_stats, Dash::Dashed)] {
+        for (k, r) in stats.iter().enumerate() {
+            curves.push((format!("{method} {0} x {0}", r.numbers.n), r, dash, k));
+        }
     }
-    heating(&format!("resolution_heating_{name}"), &format!("Ohmic heating on finer PPM meshes, {name} frame"), &curves, false)
+    heating(
+        &format!("resolution_heating_{name}"),
+        &format!("Ohmic heating on the resolution ladders, {name} frame (FLIP solid, PPM dashed)"),
+        &curves,
+        false,
+    )
 }
 
 fn top(series: &[(String, Series)]) -> f64 {
@@ -263,33 +267,84 @@ fn symmetry(f: &Findings, mesh: &str) -> Figure {
     Figure::line("symmetry_error", plot, series.iter().map(|(c, s)| (c.as_str(), s.clone())).collect())
 }
 
-/// PPM's total heat and field-energy gain on the ladder over FLIP's on the paper's mesh.
+/// Colour of a ladder (method, frame) in the resolution figures.
+fn ladder_color(method: usize, frame: usize) -> usize {
+    2 * method + frame
+}
+
+/// The total heat of every rung of the four ladders, with the reference and its uncertainty.
 fn resolution_totals(f: &Findings) -> Figure {
+    let r = &f.resolution;
+    let q = &r.references[0];
     let mut series = Vec::new();
-    for (frame, lad) in [&f.resolution.stationary, &f.resolution.moving].into_iter().enumerate() {
-        let name = FRAMES[frame].0;
-        let q = lad.ppm.iter().map(|r| (r.numbers.n as f64, r.ohmic_total_over_flip)).collect();
-        let g = lad.ppm.iter().map(|r| (r.numbers.n as f64, r.e_mag_gain_over_flip)).collect();
-        series.push((format!("{name}_q"), Series::new(format!("PPM {name}: Ohmic heat Q / Q_FLIP"), q).color(2 * frame)));
-        series.push((
-            format!("{name}_gain"),
-            Series::new(format!("PPM {name}: field-energy gain / FLIP's"), g).dash(Dash::Dashed).color(2 * frame),
-        ));
+    for (frame, lad) in [&r.stationary, &r.moving].into_iter().enumerate() {
+        for (m, (name, rungs)) in [("FLIP", &lad.flip), ("PPM", &lad.ppm)].into_iter().enumerate() {
+            let pts = rungs.iter().map(|x| (x.numbers.n as f64, x.numbers.ohmic_total)).collect();
+            let key = format!("{}_{}", name.to_lowercase(), FRAMES[frame].0);
+            let s = Series::new(format!("{name} {}", FRAMES[frame].0), pts).color(ladder_color(m, frame));
+            series.push((key, if frame == 1 { s.dash(Dash::Dashed) } else { s }));
+        }
     }
-    let hi_y = top(&series).max(1.0);
-    let plan = f.plan();
-    let lo = (f.mesh as f64 * 0.9).min(*plan.ladder.first().unwrap_or(&f.mesh) as f64 * 0.9);
-    let hi = *plan.ladder.last().unwrap_or(&f.mesh) as f64 * 1.1;
-    series.push(("flip".into(), Series::reference("FLIP's value (= 1)", vec![(lo, 1.0), (hi, 1.0)])));
-    series.push((
-        "tolerance".into(),
-        Series::reference(format!("1 - tolerance ({:.0}%)", 100.0 * TOLERANCE), vec![(lo, 1.0 - TOLERANCE), (hi, 1.0 - TOLERANCE)])
-            .dash(Dash::Dashed),
-    ));
+    let ns: Vec<f64> = r.ladder.iter().chain(&r.flip_ladder).map(|&n| n as f64).collect();
+    let (lo, hi) = (ns.iter().copied().fold(f64::INFINITY, f64::min) * 0.9, ns.iter().copied().fold(0.0, f64::max) * 1.1);
+    let label = if q.converged {
+        format!("reference Q = {:.3e} ({}, Richardson order {:.2})", q.value, q.source, q.order.unwrap_or(f64::NAN))
+    } else {
+        format!("reference Q ≈ {:.3e} (not converged: {} finest rung)", q.value, q.source)
+    };
+    series.push(("reference".into(), Series::reference(label, vec![(lo, q.value), (hi, q.value)])));
+    let band = vec![
+        (lo, q.value - q.uncertainty),
+        (hi, q.value - q.uncertainty),
+        (f64::NAN, f64::NAN),
+        (lo, q.value + q.uncertainty),
+        (hi, q.value + q.uncertainty),
+    ];
+    series.push(("reference_band".into(), Series::reference(format!("reference ± {:.1e}", q.uncertainty), band).dash(Dash::Dotted)));
     let plot = LinePlot::new(
-        format!("PPM on finer meshes against FLIP at {0} x {0}", f.mesh),
-        Axis::linear("cells across (N x N mesh)").range(lo, hi),
-        Axis::linear("ratio to FLIP's value").range(0.0, 1.05 * hi_y),
+        "Total Ohmic heat Q = ∫H dt over one revolution on the resolution ladders",
+        Axis::log("cells across N (N x N mesh)").range(lo, hi),
+        Axis::linear("total heat Q (code units)").range(0.0, 1.05 * top(&series)),
     );
     Figure::line("resolution_totals", plot, series.iter().map(|(c, s)| (c.as_str(), s.clone())).collect())
+}
+
+/// Relative distance of each rung's total heat and field-energy gain from the references,
+/// with FLIP's on the paper's mesh as the level PPM must reach.
+fn resolution_error(f: &Findings) -> Figure {
+    let r = &f.resolution;
+    let mut series = Vec::new();
+    for (frame, lad) in [&r.stationary, &r.moving].into_iter().enumerate() {
+        for (m, (name, rungs)) in [("FLIP", &lad.flip), ("PPM", &lad.ppm)].into_iter().enumerate() {
+            for (j, &k) in ACCURACY.iter().enumerate() {
+                let reference = r.references[k].value;
+                let pts = rungs.iter().map(|x| (x.numbers.n as f64, ((quantity(&x.numbers, k) - reference) / reference).abs())).collect();
+                let short = if k == 0 { "Q" } else { "gain" };
+                let key = format!("{}_{}_{short}", name.to_lowercase(), FRAMES[frame].0);
+                let s = Series::new(format!("{name} {}: {short}", FRAMES[frame].0), pts).color(ladder_color(m, frame)).dash(if j == 0 {
+                    Dash::Solid
+                } else {
+                    Dash::Dotted
+                });
+                series.push((key, s));
+            }
+        }
+    }
+    let ns: Vec<f64> = r.ladder.iter().chain(&r.flip_ladder).map(|&n| n as f64).collect();
+    let (lo, hi) = (ns.iter().copied().fold(f64::INFINITY, f64::min) * 0.9, ns.iter().copied().fold(0.0, f64::max) * 1.1);
+    let a = &r.stationary.accuracy[0];
+    series.push((
+        "flip_paper_mesh_q".into(),
+        Series::reference(
+            format!("FLIP {0} x {0} stationary: Q's distance", f.mesh),
+            vec![(lo, a.flip_distance_relative), (hi, a.flip_distance_relative)],
+        )
+        .dash(Dash::Dashed),
+    ));
+    let plot = LinePlot::new(
+        "Distance from the converged reference: |q - q_ref| / q_ref (Q: total heat, gain: field-energy gain)",
+        Axis::log("cells across N (N x N mesh)").range(lo, hi),
+        Axis::log("relative distance from the reference"),
+    );
+    Figure::line("resolution_error", plot, series.iter().map(|(c, s)| (c.as_str(), s.clone())).collect())
 }

@@ -5,13 +5,15 @@
 //! the paper's 50 x 50 mesh. The study draws the paper's maps (field lines, particles that
 //! started inside the eddy, vorticity, streamlines) and heating histories (Eq. 42), measures the
 //! frame difference (the moving run shifted back by U t against the stationary run) and the loss
-//! of the pi-rotation symmetry, times the runs, and runs PPM on finer meshes to find the mesh on
-//! which PPM's heating and field energy reach FLIP's at 50 x 50.
+//! of the pi-rotation symmetry, times the runs, and runs both methods on finer meshes to find the mesh on
+//! which PPM's distance from a converged reference (Richardson, from the finest rungs of both
+//! methods' ladders to 200 x 200) falls to FLIP's at 50 x 50.
 //!
 //! Five parts: [`plan`] (a case is a role on a mesh: the four main runs, a PPM rung of the
-//! ladder in both frames, FLIP's finer mesh, a mesh of the sensitivity table), [`run`] (each
+//! ladder in both frames, a FLIP rung, a mesh of the sensitivity table), [`run`] (each
 //! run reduced to its numbers and its histories on the common time grid; the frame comparison
-//! inside the case; the main case's maps in [`maps`]), [`analysis`], [`figures`], [`report`].
+//! inside the case; the main case's maps in [`maps`]), [`analysis`] (the references and
+//! the grid points needed in [`yardstick`]), [`figures`], [`report`].
 //! The cases run one at a time on the whole thread pool ([`Timing::Alone`]), so that the main
 //! runs' wall times, made one after another inside their case, compare.
 
@@ -21,8 +23,9 @@ mod maps;
 mod plan;
 mod report;
 mod run;
+pub mod yardstick;
 
-pub use analysis::{Findings, FrameStats, Ladder};
+pub use analysis::{Findings, FrameStats, Ladder, QUANTITIES};
 pub use plan::{Case, Method, Role};
 pub use run::CaseResult;
 

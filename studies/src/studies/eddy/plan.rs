@@ -11,8 +11,6 @@ pub const REVOLUTION: f64 = 12.5;
 /// Snapshots of the four main runs: every quarter of a revolution. Each interior snapshot time
 /// forces one short step, and the recorded heating dips on short steps, so keep them few.
 pub const SNAPSHOTS: usize = 4;
-/// Relative tolerance of the accuracy-per-grid-point match.
-pub const TOLERANCE: f64 = 0.10;
 /// Field lines per map: contours of A_z evenly spaced in the initial flux.
 pub const FIELD_LINES: usize = 24;
 /// Points of the common time grid on which histories are compared.
@@ -30,10 +28,12 @@ pub const FRAMES: [(&str, &str); 2] = [("stationary", "eddy.toml"), ("moving", "
 pub struct Plan {
     /// Cells across of the four main runs.
     pub n: usize,
-    /// PPM meshes of the accuracy-per-grid-point ladder (n first).
+    /// PPM meshes of the resolution ladder (n first), in both frames.
     pub ladder: Vec<usize>,
-    /// FLIP's own finer mesh, to show where the resolved answer lies.
-    pub fine: usize,
+    /// FLIP meshes of the resolution ladder (n first), in both frames. The finest rungs of the
+    /// two ladders give the converged reference (Richardson) the accuracy per grid point is
+    /// measured against.
+    pub flip_ladder: Vec<usize>,
     /// Other meshes on which both methods run in both frames, to show how the frame
     /// comparison depends on the mesh.
     pub sensitivity: Vec<usize>,
@@ -42,12 +42,15 @@ pub struct Plan {
 impl Plan {
     /// The quick variant keeps the paper's 50 x 50 mesh and full revolution for the figures and
     /// the frame comparison (on coarser meshes FLIP's frame independence degrades, see the mesh
-    /// sensitivity table) and shortens the ladders.
+    /// sensitivity table) and shortens the ladders to three rungs (the fewest a Richardson
+    /// estimate needs). The full ladders step by sqrt 2 to 200 x 200; each rung is its own
+    /// case, so `--shard` spreads the costly 141 and 200 rungs over jobs.
     pub fn new(quick: bool) -> Plan {
         if quick {
-            Plan { n: 50, ladder: vec![50, 71, 100], fine: 71, sensitivity: vec![32, 40] }
+            Plan { n: 50, ladder: vec![50, 71, 100], flip_ladder: vec![50, 71, 100], sensitivity: vec![32, 40] }
         } else {
-            Plan { n: 50, ladder: vec![50, 71, 100, 141], fine: 100, sensitivity: vec![32, 40, 71] }
+            let ladder = vec![50, 71, 100, 141, 200];
+            Plan { n: 50, ladder: ladder.clone(), flip_ladder: ladder, sensitivity: vec![32, 40, 71] }
         }
     }
 }
@@ -74,9 +77,9 @@ impl Method {
 pub enum Role {
     /// Both methods on the paper's mesh, snapshots every quarter revolution: the figures.
     Main,
-    /// PPM on a finer mesh of the accuracy-per-grid-point ladder.
+    /// PPM on a finer mesh of the resolution ladder.
     Ladder,
-    /// FLIP on its own finer mesh.
+    /// FLIP on a finer mesh of the resolution ladder.
     Fine,
     /// Both methods on another mesh: the mesh sensitivity of the frame comparison.
     Sensitivity,
@@ -156,14 +159,19 @@ pub fn snapshot_times(n: usize) -> Vec<f64> {
     (0..=SNAPSHOTS).map(|k| (k as f64 * n as f64 / SNAPSHOTS as f64).round() * REVOLUTION / n as f64).collect()
 }
 
-/// The main runs, the ladder's finer PPM meshes, FLIP's finer mesh, the sensitivity meshes.
+/// The main runs, the sensitivity meshes, then the ladders' finer meshes from the coarsest
+/// (PPM then FLIP on each), so that an interrupted run keeps the cheap rungs.
 pub fn plan(options: &Options) -> Vec<Case> {
     let quick = options.quick;
     let p = Plan::new(quick);
     let case = |role, n| Case { role, n, quick };
-    std::iter::once(case(Role::Main, p.n))
-        .chain(p.ladder.iter().filter(|&&m| m != p.n).map(|&m| case(Role::Ladder, m)))
-        .chain(std::iter::once(case(Role::Fine, p.fine)))
-        .chain(p.sensitivity.iter().map(|&m| case(Role::Sensitivity, m)))
-        .collect()
+    let mut meshes: Vec<usize> = p.ladder.iter().chain(&p.flip_ladder).copied().filter(|&m| m != p.n).collect();
+    meshes.sort_unstable();
+    meshes.dedup();
+    let rungs = meshes.into_iter().flat_map(|m| {
+        let ppm = p.ladder.contains(&m).then(|| case(Role::Ladder, m));
+        let flip = p.flip_ladder.contains(&m).then(|| case(Role::Fine, m));
+        ppm.into_iter().chain(flip)
+    });
+    std::iter::once(case(Role::Main, p.n)).chain(p.sensitivity.iter().map(|&m| case(Role::Sensitivity, m))).chain(rungs).collect()
 }

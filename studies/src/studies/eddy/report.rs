@@ -1,8 +1,9 @@
 //! The eddy's REPORT.md section, its claims and data tables.
 
-use super::analysis::{Findings, FrameStats, Ladder};
-use super::plan::{Method, FRAMES, TIME_GRID, TOLERANCE};
-use super::run::RunNumbers;
+use super::analysis::{Findings, FrameStats, Ladder, QUANTITIES};
+use super::plan::{Method, FRAMES};
+use super::yardstick::{Estimate, Reference, ORDER_RANGE, SAFETY};
+use crate::study::format::measured;
 use crate::study::{fixed, signed_pct, Section, Table};
 
 mod claims;
@@ -19,7 +20,7 @@ pub fn report(f: &Findings) -> Section {
     }
     md.push_str(
         "Data: every figure has a CSV of the same name (heating histories; for the maps the cells' centres and values), plus \
-         `frame_difference.csv`, `symmetry_error.csv`, `mesh_sensitivity.csv` and `resolution_totals.csv`. Every number above \
+         `frame_difference.csv`, `symmetry_error.csv`, `mesh_sensitivity.csv`, `resolution_ladder.csv` (every rung) and `references.csv`. Every number above \
          is in `summary.json`.\n",
     );
     Section { markdown: md, claims: claims::claims(f), tables: tables(f) }
@@ -30,13 +31,6 @@ pub fn sci(x: f64) -> String {
         format!("{x:.3e}")
     } else {
         "n/a".into()
-    }
-}
-
-pub fn mesh_text(n: Option<usize>, base: usize) -> String {
-    match n {
-        Some(n) => format!("{n} x {n} ({:.1}x the grid points)", (n as f64 / base as f64).powi(2)),
-        None => "none on the ladder".into(),
     }
 }
 
@@ -210,73 +204,126 @@ fn sensitivity(f: &Findings) -> String {
     md
 }
 
-fn equal_text(v: Option<f64>, n: usize) -> String {
-    v.map_or("beyond the ladder".into(), |v| format!("N ≈ {v:.0} ({:.1}x the grid points)", (v / n as f64).powi(2)))
+/// A reference as report text: "5.9e-4 ± 2.1e-5 (order 1.8)" or "≈ 5.6e-4 (not converged ...)".
+pub fn reference_text(r: &Reference) -> String {
+    if r.converged {
+        format!("{} (Richardson, order {:.2}, from {})", measured(r.value, r.uncertainty), r.order.unwrap_or(f64::NAN), r.source)
+    } else {
+        format!("≈ {} (not converged: {} finest rung, last change {})", sci(r.value), r.source, sci(r.uncertainty))
+    }
+}
+
+/// An estimate in a table cell: the extrapolated value and order, or the verdict.
+fn estimate_cell(e: &Estimate) -> String {
+    let r = &e.richardson;
+    let coarser = r.order_coarser.map_or(String::new(), |p| format!("; one rung coarser {p:.2}"));
+    if r.converged() {
+        format!("{} (p = {:.2}{coarser})", sci(r.value), r.order.unwrap_or(f64::NAN))
+    } else {
+        let p = r.order.map_or(String::new(), |p| format!(", p = {p:.2}"));
+        format!("{}: finest {}, last change {}{p}{coarser}", r.verdict.text(), sci(r.finest), sci(r.last_change))
+    }
+}
+
+/// "N ≈ 118 (5.6x the grid points)", "at most 50 x 50 (1x)", "beyond 200 x 200".
+pub fn needed_text(n: Option<f64>, ns: &[usize], base: usize) -> String {
+    match n {
+        Some(v) if ns.first().is_some_and(|&c| v <= c as f64) => {
+            format!("at most {0} x {0} ({1:.1}x the grid points)", ns[0], (v / base as f64).powi(2))
+        }
+        Some(v) => format!("N ≈ {v:.0} ({:.1}x the grid points)", (v / base as f64).powi(2)),
+        None => format!(
+            "beyond {0} x {0} (more than {1:.0}x the grid points)",
+            ns.last().unwrap_or(&0),
+            (*ns.last().unwrap_or(&0) as f64 / base as f64).powi(2)
+        ),
+    }
 }
 
 fn resolution(f: &Findings) -> String {
     let (n, plan) = (f.mesh, f.plan());
-    let mut md = String::from("### Accuracy per grid point (Sec. V)\n\n");
+    let list = |v: &[usize]| v.iter().map(|m| m.to_string()).collect::<Vec<_>>().join(", ");
+    let mut md = String::from("### Accuracy per grid point against a converged reference (Sec. V)\n\n");
     md.push_str(&format!(
-        "PPM runs on {ladder} cells across in both frames against FLIP on {n} x {n}; FLIP also runs on {fine} x {fine} to show \
-         where the resolved answer lies. **Criterion**: PPM matches FLIP's accuracy on the first mesh where its total Ohmic heat \
-         Q = ∫H dt and its time-mean field-energy gain mean(e_mag - e_mag(0)) both reach at least {keep:.0}% of FLIP's. Numerical \
-         diffusion lowers both (it smooths the field gradients, Sec. IV.C), and both grow with resolution in each method, so \
-         reaching FLIP's value means reaching FLIP's error. The equal-Q mesh interpolates Q linearly in log N between the rungs. \
-         The pointwise criterion (relative L2 difference of the H(t) and e_mag(t) histories against FLIP's, on a grid of \
-         {TIME_GRID} times, below {tol:.0}%) is reported as well.\n\n",
-        ladder = plan.ladder.iter().map(|m| m.to_string()).collect::<Vec<_>>().join(", "),
-        fine = plan.fine,
-        keep = 100.0 * (1.0 - TOLERANCE),
-        tol = 100.0 * TOLERANCE,
+        "FLIP runs on {} and PPM on {} cells across, both frames, one revolution. **Reference.** For each quantity, each of the \
+         four ladders (two methods, two frames; the continuum eddy is the same in both frames) gives a Richardson estimate from its \
+         three finest rungs, q(N) = q* + C N^-p with the observed order p solved on the unequal mesh ratios. A ladder converges \
+         where its three finest rungs are monotone, the last change is smaller than the one before, and {:.1} ≤ p ≤ {:.1}; its \
+         uncertainty is {SAFETY} |q* - q_finest| (the grid convergence index). The reference is the converged estimate with the \
+         smallest relative uncertainty; where no ladder converges it is the finest rung of the ladder with the smallest last \
+         change, named not converged. **Accuracy.** FLIP's accuracy on {n} x {n} is its distance from the reference; PPM needs \
+         the mesh on which its own distance falls to FLIP's (log-log interpolation between rungs), in the total heat Q and the \
+         time-mean field-energy gain both (numerical diffusion lowers both).\n\n",
+        list(&plan.flip_ladder),
+        list(&plan.ladder),
+        ORDER_RANGE.0,
+        ORDER_RANGE.1,
     ));
-    md.push_str("| Frame | Run | peak H | total heat Q | Q / Q_FLIP | e_mag gain / FLIP's | L2 diff H(t) | L2 diff e_mag(t) | wall s |\n|---|---|---|---|---|---|---|---|---|\n");
-    for (frame, lad) in [&f.resolution.stationary, &f.resolution.moving].into_iter().enumerate() {
-        md.push_str(&ladder_rows(FRAMES[frame].0, lad, n));
+    md.push_str("| Quantity | Reference | FLIP stationary | FLIP moving | PPM stationary | PPM moving |\n|---|---|---|---|---|---|\n");
+    for (k, r) in f.resolution.references.iter().enumerate() {
+        let cells: Vec<String> = r.estimates.iter().map(estimate_cell).collect();
+        md.push_str(&format!("| {} | {} | {} |\n", QUANTITIES[k].1, reference_text(r), cells.join(" | ")));
     }
-    let (ls, lm) = (&f.resolution.stationary, &f.resolution.moving);
-    md.push_str(&format!(
-        "\nMatch (Q and gain ≥ {:.0}%): stationary {}, moving {}. Equal total heat: stationary {}, moving {}. Pointwise match (L2 < \
-         {:.0}%): stationary {}, moving {}.\n\n",
-        100.0 * (1.0 - TOLERANCE),
-        mesh_text(ls.match_integral, n),
-        mesh_text(lm.match_integral, n),
-        equal_text(ls.equal_ohmic_total_mesh, n),
-        equal_text(lm.equal_ohmic_total_mesh, n),
-        100.0 * TOLERANCE,
-        mesh_text(ls.match_pointwise, n),
-        mesh_text(lm.match_pointwise, n),
-    ));
-    md.push_str("![resolution](resolution_totals.png)\n\n![heating on finer meshes](resolution_heating_stationary.png) ![moving](resolution_heating_moving.png)\n\n");
+    md.push_str("\n| Frame | Run | peak H | t of peak | total heat Q | e_mag gain | L2 diff H(t) vs finest rung | wall s |\n|---|---|---|---|---|---|---|---|\n");
+    for (frame, lad) in [&f.resolution.stationary, &f.resolution.moving].into_iter().enumerate() {
+        md.push_str(&ladder_rows(FRAMES[frame].0, lad));
+    }
+    md.push_str(&accuracy_table(f));
+    md.push_str(
+        "![resolution](resolution_totals.png) ![distance from the reference](resolution_error.png)\n\n\
+         ![heating on finer meshes](resolution_heating_stationary.png) ![moving](resolution_heating_moving.png)\n\n",
+    );
     md
 }
 
-fn ladder_rows(fname: &str, lad: &Ladder, n: usize) -> String {
-    let (flip, fine): (&RunNumbers, &RunNumbers) = (&lad.flip, &lad.flip_fine);
+fn accuracy_table(f: &Findings) -> String {
+    let n = f.mesh;
     let mut md = format!(
-        "| {fname} | FLIP {n} x {n} | {} | {} | 1 | 1 | 0 | 0 | {} |\n| {fname} | FLIP {m} x {m} | {} | {} | {} | {} | - | - | {} |\n",
-        sci(flip.ohmic_peak),
-        sci(flip.ohmic_total),
-        fixed(lad.flip_stats[0].wall_s, 1),
-        sci(fine.ohmic_peak),
-        sci(fine.ohmic_total),
-        fixed(fine.ohmic_total / flip.ohmic_total, 3),
-        fixed(fine.e_mag_gain_mean / flip.e_mag_gain_mean, 3),
-        fixed(lad.flip_stats[1].wall_s, 1),
-        m = fine.n,
+        "\n| Frame | Quantity | Reference | FLIP {n} x {n}: distance (relative) | PPM distance on {} | PPM needs |\n|---|---|---|---|---|---|\n",
+        f.resolution.stationary.meshes(Method::Ppm).iter().map(|m| m.to_string()).collect::<Vec<_>>().join(", ")
     );
-    for r in &lad.ppm {
-        md.push_str(&format!(
-            "| {fname} | PPM {m} x {m} | {} | {} | {} | {} | {} | {} | {} |\n",
-            sci(r.numbers.ohmic_peak),
-            sci(r.numbers.ohmic_total),
-            fixed(r.ohmic_total_over_flip, 3),
-            fixed(r.e_mag_gain_over_flip, 3),
-            fixed(r.ohmic_history_l2_vs_flip, 3),
-            fixed(r.e_mag_history_l2_vs_flip, 3),
-            fixed(r.wall_s, 1),
-            m = r.numbers.n,
-        ));
+    for (frame, lad) in [&f.resolution.stationary, &f.resolution.moving].into_iter().enumerate() {
+        let ns = lad.meshes(Method::Ppm);
+        for a in &lad.accuracy {
+            let k = QUANTITIES.iter().position(|q| q.0 == a.quantity).unwrap_or(0);
+            md.push_str(&format!(
+                "| {} | {} | {}{} | {} ({}){} | {} | {} |\n",
+                FRAMES[frame].0,
+                QUANTITIES[k].1,
+                sci(a.reference),
+                if a.reference_converged { "" } else { " (not converged)" },
+                sci(a.flip_distance),
+                fixed(a.flip_distance_relative, 3),
+                if a.flip_distance_resolved { "" } else { ", within the reference's uncertainty" },
+                a.ppm_distance.iter().map(|d| sci(*d)).collect::<Vec<_>>().join(", "),
+                needed_text(a.needed_mesh, &ns, n),
+            ));
+        }
+    }
+    let (ls, lm) = (&f.resolution.stationary, &f.resolution.moving);
+    md.push_str(&format!(
+        "\nPPM needs for FLIP's {n} x {n} accuracy in both quantities: stationary {}, moving {}.\n\n",
+        needed_text(ls.needed_mesh, &ls.meshes(Method::Ppm), n),
+        needed_text(lm.needed_mesh, &lm.meshes(Method::Ppm), n),
+    ));
+    md
+}
+
+fn ladder_rows(fname: &str, lad: &Ladder) -> String {
+    let mut md = String::new();
+    for (name, rungs) in [("FLIP", &lad.flip), ("PPM", &lad.ppm)] {
+        for r in rungs {
+            md.push_str(&format!(
+                "| {fname} | {name} {m} x {m} | {} | {} | {} | {} | {} | {} |\n",
+                sci(r.numbers.ohmic_peak),
+                fixed(r.numbers.ohmic_peak_time, 2),
+                sci(r.numbers.ohmic_total),
+                sci(r.numbers.e_mag_gain_mean),
+                fixed(r.ohmic_history_l2_vs_finest, 3),
+                fixed(r.wall_s, 1),
+                m = r.numbers.n,
+            ));
+        }
     }
     md
 }
@@ -309,25 +356,50 @@ fn tables(f: &Findings) -> Vec<(String, Table)> {
         r.extend(s.sym[1]);
         t.numbers(&r)
     });
-    let totals_header =
-        ["frame", "n", "ohmic_total_over_flip", "e_mag_gain_over_flip", "ohmic_history_l2_vs_flip", "e_mag_history_l2_vs_flip"];
+    let totals_header = [
+        "frame",
+        "method_0flip_1ppm",
+        "n",
+        "ohmic_peak",
+        "ohmic_peak_time",
+        "ohmic_total",
+        "e_mag_gain_mean",
+        "ohmic_history_l2_vs_finest",
+    ];
     let mut totals = Table::new(totals_header);
     for (frame, lad) in [&f.resolution.stationary, &f.resolution.moving].into_iter().enumerate() {
-        for r in &lad.ppm {
-            totals = totals.numbers(&[
-                frame as f64,
-                r.numbers.n as f64,
-                r.ohmic_total_over_flip,
-                r.e_mag_gain_over_flip,
-                r.ohmic_history_l2_vs_flip,
-                r.e_mag_history_l2_vs_flip,
-            ]);
+        for (m, rungs) in [&lad.flip, &lad.ppm].into_iter().enumerate() {
+            for r in rungs {
+                let x = &r.numbers;
+                totals = totals.numbers(&[
+                    frame as f64,
+                    m as f64,
+                    x.n as f64,
+                    x.ohmic_peak,
+                    x.ohmic_peak_time,
+                    x.ohmic_total,
+                    x.e_mag_gain_mean,
+                    r.ohmic_history_l2_vs_finest,
+                ]);
+            }
         }
     }
+    let refs_header = ["quantity", "value", "uncertainty", "converged", "order", "source"];
+    let references = f.resolution.references.iter().fold(Table::new(refs_header), |t, r| {
+        t.row([
+            r.quantity.clone(),
+            format!("{:e}", r.value),
+            format!("{:e}", r.uncertainty),
+            r.converged.to_string(),
+            r.order.map_or("".into(), |p| format!("{p}")),
+            r.source.clone(),
+        ])
+    });
     vec![
         ("frame_difference".into(), fd),
         ("symmetry_error".into(), sym),
         ("mesh_sensitivity".into(), sens),
         ("resolution_ladder".into(), totals),
+        ("references".into(), references),
     ]
 }

@@ -2,7 +2,7 @@
 //! the sweep, and the loop rows (no I/O).
 
 use super::plan::{
-    distance_from_whole_cells, loop_energy, Case, EddySweep, LoopRun, Method, Purpose, COURANT, LOOP_SPEED, OMEGA_R, REVOLUTION,
+    distance_from_whole_cells, loop_energy, Case, EddySweep, LoopRun, Method, Purpose, Twin, COURANT, LOOP_SPEED, OMEGA_R, REVOLUTION,
 };
 use super::run::{CaseResult, EddyRow, LoopResult};
 use crate::study::{fit, sampled, Done};
@@ -95,6 +95,31 @@ pub struct Rung {
     pub fd_half: [f64; 3],
     pub sym: [f64; 2],
     pub peak_rel: f64,
+    /// (t, vorticity, B, delta A_z) of the frame difference at each sample time.
+    pub fd_history: Vec<[f64; 4]>,
+    /// The frame difference of B over the samples of the last quarter of the run: its mean
+    /// and band (the spread of the measure over the time it is taken at).
+    pub late_b: Band,
+}
+
+/// A twin: two stationary runs, the second perturbed; its "frame difference" is the
+/// difference the eddy's own dynamics make of the perturbation.
+#[derive(Clone, Debug, Serialize)]
+pub struct TwinFinding {
+    pub method: Method,
+    /// "step" (dt times 1 + size) or "jitter" (particles displaced by up to size spacings).
+    pub kind: String,
+    pub size: f64,
+    pub fd: [f64; 3],
+    pub fd_history: Vec<[f64; 4]>,
+    pub late_b: Band,
+}
+
+/// The exponent of the frame difference of B against ppc at one sample time.
+#[derive(Clone, Copy, Debug, Serialize)]
+pub struct SlopeAt {
+    pub t: f64,
+    pub slope: Option<Slope>,
 }
 
 /// The converged-yardstick ladders of the frame difference (issue 11 item 5).
@@ -112,6 +137,11 @@ pub struct Ladders {
     pub ppc_slope: [Option<Slope>; 2],
     pub mesh_slope_flip: [Option<Slope>; 2],
     pub mesh_slope_ppm: [Option<Slope>; 2],
+    /// The exponent against ppc of the frame difference of B at each sample time, and of its
+    /// mean over the last quarter.
+    pub ppc_slope_history: Vec<SlopeAt>,
+    pub ppc_slope_late: Option<Slope>,
+    pub twins: Vec<TwinFinding>,
 }
 
 /// Largest |measure| over the moving runs (U > 0) of each method.
@@ -251,6 +281,22 @@ fn loop_finding(l: &LoopRun, r: &LoopResult) -> LoopFinding {
     }
 }
 
+/// Mean and band of the frame difference of B over the samples in the last quarter of the run.
+fn late_band(history: &[[f64; 4]], t_end: f64) -> Band {
+    let v: Vec<(f64, f64)> = history.iter().filter(|h| h[0] >= 0.75 * t_end - 1e-9 && h[2].is_finite()).map(|h| (h[0], h[2])).collect();
+    if v.is_empty() {
+        return Band { mean: f64::NAN, min: f64::NAN, max: f64::NAN, ..Band::default() };
+    }
+    let b = v.iter().map(|p| p.1);
+    Band {
+        t0: v[0].0,
+        t1: v[v.len() - 1].0,
+        mean: b.clone().sum::<f64>() / v.len() as f64,
+        min: b.clone().fold(f64::INFINITY, f64::min),
+        max: b.fold(f64::NEG_INFINITY, f64::max),
+    }
+}
+
 /// The ladder rungs: each a stationary and a moving run.
 fn rungs(done: &[Done<Case, CaseResult>]) -> Vec<Rung> {
     done.iter()
@@ -267,11 +313,59 @@ fn rungs(done: &[Done<Case, CaseResult>]) -> Vec<Rung> {
                     fd_half: mv.row.fd_half,
                     sym: mv.row.sym_end,
                     peak_rel: mv.peak_rel,
+                    late_b: late_band(&mv.row.fd_history, e.t_end),
+                    fd_history: mv.row.fd_history.clone(),
                 })
             }
             _ => None,
         })
         .collect()
+}
+
+fn twins(done: &[Done<Case, CaseResult>]) -> Vec<TwinFinding> {
+    done.iter()
+        .filter_map(|d| match (&d.case, &d.result) {
+            (Case::Eddy(e), CaseResult::Eddy(r)) if e.purpose == Purpose::Twin => {
+                let second = r.rows.last()?;
+                let (kind, size) = match e.twin? {
+                    Twin::Step(f) => ("step", f),
+                    Twin::Jitter(j) => ("jitter", j),
+                };
+                Some(TwinFinding {
+                    method: e.method,
+                    kind: kind.into(),
+                    size,
+                    fd: second.fd_end,
+                    late_b: late_band(&second.fd_history, e.t_end),
+                    fd_history: second.fd_history.clone(),
+                })
+            }
+            _ => None,
+        })
+        .collect()
+}
+
+/// The exponent of the frame difference of B against ppc at each sample time the rungs share.
+fn slope_history(ppc: &[Rung]) -> Vec<SlopeAt> {
+    let Some(first) = ppc.first() else { return Vec::new() };
+    (0..first.fd_history.len())
+        .map(|i| {
+            let t = first.fd_history[i][0];
+            let pts: Vec<(f64, f64)> = ppc
+                .iter()
+                .filter_map(|r| {
+                    r.fd_history.get(i).filter(|h| (h[0] - t).abs() < 1e-9 && h[2] > 0.0).map(|h| ((r.ppc as f64).ln(), h[2].ln()))
+                })
+                .collect();
+            let slope = (pts.len() >= 3).then(|| fit::line(&pts)).flatten().map(|l| Slope { value: l.slope, se: l.slope_se, points: l.n });
+            SlopeAt { t, slope }
+        })
+        .collect()
+}
+
+fn late_slope(ppc: &[Rung]) -> Option<Slope> {
+    let pts: Vec<(f64, f64)> = ppc.iter().filter(|r| r.late_b.mean > 0.0).map(|r| ((r.ppc as f64).ln(), r.late_b.mean.ln())).collect();
+    (pts.len() >= 3).then(|| fit::line(&pts)).flatten().map(|l| Slope { value: l.slope, se: l.slope_se, points: l.n })
 }
 
 /// The exponent of component k of the frame difference against x(rung), by least squares in
@@ -295,6 +389,9 @@ fn ladders(done: &[Done<Case, CaseResult>], n: usize, t_end: f64) -> Ladders {
     let particles = |r: &Rung| r.ppc as f64;
     Ladders {
         t_end,
+        ppc_slope_history: slope_history(&ppc),
+        ppc_slope_late: late_slope(&ppc),
+        twins: twins(done),
         ppc_slope: [slope(&ppc, particles, 1), slope(&ppc, particles, 0)],
         mesh_slope_flip: [slope(&mesh_flip, cells, 1), slope(&mesh_flip, cells, 0)],
         mesh_slope_ppm: [slope(&mesh_ppm, cells, 1), slope(&mesh_ppm, cells, 0)],

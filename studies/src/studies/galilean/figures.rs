@@ -4,7 +4,7 @@
 use super::analysis::{EddyFinding, Findings, LoopFinding, Sweep};
 use super::plan::Method;
 use crate::study::Figure;
-use flipmhd::output::figures::{Axis, Dash, LinePlot, Series};
+use flipmhd::output::figures::{Axis, Dash, LinePlot, Marker, Series};
 
 /// Every figure of the report.
 pub fn figures(f: &Findings) -> Vec<Figure> {
@@ -17,6 +17,7 @@ pub fn figures(f: &Findings) -> Vec<Figure> {
             &f.own,
         ),
         ladder_ppc(f),
+        ladder_history(f),
         ladder_mesh(f),
         loop_sweep(f),
         cost(f),
@@ -104,25 +105,79 @@ fn loop_sweep(f: &Findings) -> Figure {
     Figure::line("field_loop_sweep", axes, series.iter().map(|(c, s)| (c.as_str(), s.clone())).collect())
 }
 
-/// FLIP's frame difference of B against particles per cell, PPM's on the same mesh beside
-/// it, and a -1/2 power through FLIP's first rung.
+/// Vertical bars from min to max at each x (a series broken by NaN between the bars).
+fn bars(points: impl Iterator<Item = (f64, f64, f64)>) -> Vec<(f64, f64)> {
+    points.flat_map(|(x, lo, hi)| [(x, lo), (x, hi), (f64::NAN, f64::NAN)]).collect()
+}
+
+/// FLIP's frame difference of B against particles per cell at t_end with its band over the
+/// last quarter, PPM's on the same mesh and the twins' differences beside it, and a -1/2
+/// power through FLIP's first rung.
 fn ladder_ppc(f: &Findings) -> Figure {
     let l = &f.ladders;
     let flip: Vec<(f64, f64)> = l.ppc.iter().map(|r| (r.ppc as f64, r.fd[1])).collect();
     let (lo, hi) = (flip.first().map_or(1.0, |p| p.0), flip.last().map_or(100.0, |p| p.0));
-    let mut series = vec![("flip", Series::new("FLIP: frame difference B", flip.clone()).color(0))];
+    let mut series = vec![
+        ("flip".to_string(), Series::new(format!("FLIP: frame difference B at t = {}", l.t_end), flip.clone()).color(0)),
+        (
+            "flip_late_mean".to_string(),
+            Series::new("FLIP: mean over the last quarter", l.ppc.iter().map(|r| (r.ppc as f64, r.late_b.mean)).collect())
+                .dash(Dash::Dotted)
+                .color(0),
+        ),
+        (
+            "flip_late_band".to_string(),
+            Series::new("FLIP: min to max over the last quarter", bars(l.ppc.iter().map(|r| (r.ppc as f64, r.late_b.min, r.late_b.max))))
+                .marker(Marker::None)
+                .color(7),
+        ),
+    ];
     if let Some(p) = &l.ppm_same_mesh {
-        series.push(("ppm", Series::new("PPM on the same mesh", vec![(lo, p.fd[1]), (hi, p.fd[1])]).dash(Dash::Dashed).color(1)));
+        series.push(("ppm".into(), Series::new("PPM on the same mesh", vec![(lo, p.fd[1]), (hi, p.fd[1])]).dash(Dash::Dashed).color(1)));
+    }
+    for (k, t) in l.twins.iter().enumerate() {
+        let label = format!("{} twin, {} {:.0e}, no frame motion", t.method.title(), t.kind, t.size);
+        let key = format!("twin_{}_{}", t.method.name(), t.kind);
+        series.push((key, Series::new(label, vec![(lo, t.fd[1]), (hi, t.fd[1])]).dash(Dash::LongDash).marker(Marker::None).color(3 + k)));
     }
     if let Some(&(x0, y0)) = flip.first() {
-        series.push(("noise", Series::reference("ppc^(-1/2) (particle noise)", vec![(x0, y0), (hi, y0 * (hi / x0).powf(-0.5))])));
+        series.push(("noise".into(), Series::reference("ppc^(-1/2) (particle noise)", vec![(x0, y0), (hi, y0 * (hi / x0).powf(-0.5))])));
     }
     let axes = LinePlot::new(
         format!("Eddy {0} x {0}, U near omega R, t = {1}: frame difference against particles per cell", f.n, l.t_end),
         Axis::log("particles per cell (count)").range(lo * 0.8, hi * 1.25),
         Axis::log("frame difference of B (relative L2, dimensionless)"),
     );
-    Figure::line("frame_difference_ppc", axes, series)
+    Figure::line("frame_difference_ppc", axes, series.iter().map(|(c, s)| (c.as_str(), s.clone())).collect())
+}
+
+/// The history of the frame difference of B: FLIP at each ppc, PPM on the same mesh, and the
+/// twins (two stationary runs, one perturbed: the eddy's own amplification of a difference).
+fn ladder_history(f: &Findings) -> Figure {
+    let l = &f.ladders;
+    let hist = |h: &[[f64; 4]]| h.iter().map(|p| (p[0], p[2])).collect::<Vec<_>>();
+    let mut series: Vec<(String, Series)> = l
+        .ppc
+        .iter()
+        .enumerate()
+        .map(|(k, r)| (format!("flip_ppc{}", r.ppc), Series::new(format!("FLIP {} ppc", r.ppc), hist(&r.fd_history)).color(k)))
+        .collect();
+    if let Some(p) = &l.ppm_same_mesh {
+        series.push(("ppm".into(), Series::new("PPM", hist(&p.fd_history)).dash(Dash::Dashed).color(7)));
+    }
+    for (k, t) in l.twins.iter().enumerate() {
+        let label = format!("{} twin, {} {:.0e} (no frame motion)", t.method.title(), t.kind, t.size);
+        series.push((
+            format!("twin_{}_{}", t.method.name(), t.kind),
+            Series::new(label, hist(&t.fd_history)).dash(Dash::LongDash).color(5 + k),
+        ));
+    }
+    let axes = LinePlot::new(
+        format!("Eddy {0} x {0}, U near omega R: frame difference of B against time (twins: difference of two stationary runs)", f.n),
+        Axis::linear("t (code units)").range(0.0, l.t_end),
+        Axis::log("difference of B (relative L2, dimensionless)"),
+    );
+    Figure::line("frame_difference_history", axes, series.iter().map(|(c, s)| (c.as_str(), s.clone())).collect())
 }
 
 /// Both methods' frame difference of B against the mesh.

@@ -60,6 +60,31 @@ pub enum Purpose {
     /// A stationary and a moving run (U near omega R) for the particles-per-cell and mesh
     /// ladders of the frame difference.
     Ladder,
+    /// Two stationary runs that differ only by a tiny perturbation of the second
+    /// ([`EddySweep::twin`]): how far the eddy's own dynamics carry a difference that no frame
+    /// motion made (the diagnostic of the frame difference against particles per cell).
+    Twin,
+}
+
+/// The perturbation of a twin's second run.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Twin {
+    /// The fixed step times (1 + this).
+    Step(f64),
+    /// FLIP's particles displaced at random by up to this fraction of their spacing
+    /// (`method.jitter`, seed 1).
+    Jitter(f64),
+}
+
+/// The relative change of the step of a step twin: the size of the step difference a frame
+/// change brings when each run takes its own step is O(1); this one is a thousandth of it.
+pub const TWIN_STEP: f64 = 1e-3;
+/// The particle displacement of a jitter twin, in particle spacings.
+pub const TWIN_JITTER: f64 = 1e-6;
+
+fn two() -> usize {
+    2
 }
 
 /// The eddy at several frame velocities with one method: the U = 0 run first, the
@@ -79,6 +104,14 @@ pub struct EddySweep {
     /// One fixed step for every U, or (`None`) each run's own step of material Courant
     /// number [`COURANT`].
     pub dt: Option<f64>,
+    /// Equal intervals of the revolution at whose ends (moved to the nearest time at which the
+    /// largest frame has carried the eddy a whole number of cells) the frame difference is
+    /// measured: 2 (half and end) for the sweeps, more for the ladders' histories.
+    #[serde(default = "two")]
+    pub samples: usize,
+    /// The twin's perturbation (only for [`Purpose::Twin`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub twin: Option<Twin>,
 }
 
 /// The field loop at one speed.
@@ -115,6 +148,13 @@ impl StudyCase for Case {
             Case::Eddy(e) if e.purpose == Purpose::Sweep => {
                 format!("eddy_{}_{}", if e.dt.is_some() { "fixed" } else { "courant" }, e.method.name())
             }
+            Case::Eddy(e) if e.purpose == Purpose::Twin => {
+                let kind = match e.twin {
+                    Some(Twin::Jitter(_)) => "jitter",
+                    _ => "step",
+                };
+                format!("twin_{kind}_n{}_{}", e.n, e.method.name())
+            }
             Case::Eddy(e) => {
                 let ppc = e.ppc.map_or(String::new(), |p| format!("_ppc{}", p[0] * p[1]));
                 format!("eddy_n{}{ppc}_{}", e.n, e.method.name())
@@ -125,25 +165,56 @@ impl StudyCase for Case {
 }
 
 impl EddySweep {
-    /// The run at frame velocity u.
-    pub fn spec(&self, u: f64) -> CaseSpec {
+    /// The run at frame velocity u (the `k`-th run of the case: a twin perturbs its second).
+    pub fn spec(&self, u: f64, k: usize) -> CaseSpec {
         let t = self.t_end;
-        let label = format!("eddy {} U{u:.6} {}", self.method.name(), if self.dt.is_some() { "fixed dt" } else { "courant 0.5" });
+        let twin = if k > 0 { self.twin } else { None };
+        let label = format!(
+            "eddy {} U{u:.6} {}{}",
+            self.method.name(),
+            if self.dt.is_some() { "fixed dt" } else { "courant 0.5" },
+            twin.map_or(String::new(), |p| format!(" twin {p:?}"))
+        );
+        let list = std::iter::once(0.0).chain(self.sample_times()).map(|t| format!("{t:?}")).collect::<Vec<_>>().join(", ");
         let s = CaseSpec::new(label, "eddy.toml", &[])
             .with(format!("method.kind=\"{}\"", self.method.name()))
             .with(format!("mesh.nx={}", self.n))
             .with(format!("mesh.ny={}", self.n))
             .with(format!("scene.t_end={t:?}"))
             .with(format!("scene.params.frame_velocity={u:?}"))
-            .with(format!("output.snapshots=[0.0, {:?}, {t:?}]", 0.5 * t));
+            .with(format!("output.snapshots=[{list}]"));
         let s = match self.ppc {
             Some([a, b]) => s.with(format!("method.ppc=[{a}, {b}]")),
             None => s,
         };
+        let s = match twin {
+            Some(Twin::Jitter(j)) => s.with(format!("method.jitter={j:?}")),
+            _ => s,
+        };
+        let step = if let Some(Twin::Step(f)) = twin { 1.0 + f } else { 1.0 };
         match self.dt {
-            Some(dt) => s.with(format!("method.dt={dt:?}")),
+            Some(dt) => s.with(format!("method.dt={:?}", dt * step)),
             None => s.with(format!("method.courant={COURANT:?}")),
         }
+    }
+
+    /// The measurement times after t = 0: the ends of `samples` equal intervals of t_end, each
+    /// moved to the nearest time at which the largest frame has carried the eddy a whole
+    /// number of cells (so the shift back needs no interpolation; t_end / 2 and t_end are
+    /// kept exactly, since every frame carries the eddy an even number of cells by t_end).
+    pub fn sample_times(&self) -> Vec<f64> {
+        let u = self.frames.iter().copied().fold(0.0, f64::max);
+        let cells = u * self.t_end / self.dy();
+        (1..=self.samples)
+            .map(|k| {
+                let f = k as f64 / self.samples as f64;
+                if cells > 0.5 {
+                    (f * cells).round() / cells * self.t_end
+                } else {
+                    f * self.t_end
+                }
+            })
+            .collect()
     }
 
     /// Particles per cell of a FLIP run (the default 9 when not set).
@@ -206,6 +277,8 @@ pub struct Sizes {
     /// mesh ladder of both methods (default ppc), each a stationary and a moving run to t_end.
     pub ppc: Vec<[usize; 2]>,
     pub meshes: Vec<usize>,
+    /// Measurement intervals of the ladders and twins (their frame-difference histories).
+    pub samples: usize,
 }
 
 impl Sizes {
@@ -221,6 +294,7 @@ impl Sizes {
                 loop_speeds: vec![0.0, 0.5, 1.0, 2.0, 3.0],
                 ppc: vec![[2, 2], [3, 3], [4, 4]],
                 meshes: vec![16, 24, 32],
+                samples: 4,
             }
         } else {
             Sizes {
@@ -232,7 +306,8 @@ impl Sizes {
                 loop_t_measure: 1.9,
                 loop_speeds: vec![0.0, 0.25, 0.5, 1.0, 2.0, 3.0],
                 ppc: vec![[2, 2], [3, 3], [4, 4], [6, 6], [8, 8]],
-                meshes: vec![32, 50, 100],
+                meshes: vec![32, 50, 71, 100],
+                samples: 16,
             }
         }
     }
@@ -285,6 +360,25 @@ fn ladder(s: &Sizes, method: Method, n: usize, ppc: Option<[usize; 2]>) -> Case 
         t_end: s.t_end,
         frames: vec![0.0, u],
         dt: Some(eddy_dt(n, s.t_end, u)),
+        samples: s.samples,
+        twin: None,
+    })
+}
+
+/// Two stationary runs on the sweep's mesh with the ladders' step (Courant 0.5 at omega R +
+/// the ladder's U), the second perturbed by `twin`.
+fn twin(s: &Sizes, method: Method, twin: Twin) -> Case {
+    let u = frame(s.n, s.t_end, 1.0);
+    Case::Eddy(EddySweep {
+        purpose: Purpose::Twin,
+        method,
+        ppc: None,
+        n: s.n,
+        t_end: s.t_end,
+        frames: vec![0.0, 0.0],
+        dt: Some(eddy_dt(s.n, s.t_end, u)),
+        samples: s.samples,
+        twin: Some(twin),
     })
 }
 
@@ -298,7 +392,8 @@ pub fn plan(options: &Options) -> Vec<Case> {
     for dt in [Some(s.eddy_dt()), None] {
         for method in Method::ALL {
             let (n, t_end, frames) = (s.n, s.t_end, frames.clone());
-            cases.push(Case::Eddy(EddySweep { purpose: Purpose::Sweep, method, ppc: None, n, t_end, frames, dt }));
+            let purpose = Purpose::Sweep;
+            cases.push(Case::Eddy(EddySweep { purpose, method, ppc: None, n, t_end, frames, dt, samples: 2, twin: None }));
         }
     }
     for method in Method::ALL {
@@ -321,6 +416,9 @@ pub fn plan(options: &Options) -> Vec<Case> {
         }
         cases.push(ladder(&s, Method::Ppm, n, None));
     }
+    cases.push(twin(&s, Method::Flip, Twin::Jitter(TWIN_JITTER)));
+    cases.push(twin(&s, Method::Flip, Twin::Step(TWIN_STEP)));
+    cases.push(twin(&s, Method::Ppm, Twin::Step(TWIN_STEP)));
     cases
 }
 

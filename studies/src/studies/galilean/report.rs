@@ -1,8 +1,8 @@
 //! The galilean REPORT.md section, its claims and its data tables.
 
-use super::analysis::{max_over, min_over, EddyFinding, Findings, Ladders, LoopFinding, Rung, Slope, Sweep};
+use super::analysis::{max_over, min_over, Band, EddyFinding, Findings, Ladders, LoopFinding, Rung, Slope, Sweep, TwinFinding};
 
-use super::plan::{Method, COURANT, OMEGA_R};
+use super::plan::{Method, COURANT, OMEGA_R, TWIN_JITTER, TWIN_STEP};
 use crate::study::format::measured;
 use crate::study::{signed_pct, Agreement, Claim, Section, Table};
 
@@ -30,7 +30,7 @@ fn apct(x: f64) -> String {
 
 /// The report of the findings.
 pub fn report(f: &Findings) -> Section {
-    let markdown = [eddy_fixed(f), eddy_own(f), ladders(f), field_loop(f), data()].concat();
+    let markdown = [eddy_fixed(f), eddy_own(f), ladders(f), diagnosis(f), field_loop(f), data()].concat();
     Section {
         markdown,
         claims: claims(f),
@@ -267,6 +267,7 @@ fn rung_table(rungs: &[&Rung]) -> String {
         "vorticity",
         "delta A_z",
         "at t/2: B",
+        "B over the last quarter: mean [min, max]",
         "symmetry vort.",
         "peak heating vs U = 0",
     ]);
@@ -280,6 +281,7 @@ fn rung_table(rungs: &[&Rung]) -> String {
             e2(r.fd[0]),
             e2(r.fd[2]),
             e2(r.fd_half[1]),
+            band_text(&r.late_b),
             e2(r.sym[0]),
             signed_pct(r.peak_rel),
         ]);
@@ -287,29 +289,33 @@ fn rung_table(rungs: &[&Rung]) -> String {
     t.markdown()
 }
 
+/// "below" / "not below" at t_end, and whether the bands over the last quarter separate.
+fn versus(flip: &Rung, ppm: &Rung) -> String {
+    let at_end = if flip.fd[1] < ppm.fd[1] { "below" } else { "not below" };
+    let (a, b) = (&flip.late_b, &ppm.late_b);
+    let bands = if !(a.max.is_finite() && b.min.is_finite()) {
+        ""
+    } else if a.max < b.min {
+        ", bands apart: below over the whole last quarter"
+    } else if a.min > b.max {
+        ", bands apart: above over the whole last quarter"
+    } else {
+        ", last-quarter bands overlap"
+    };
+    format!("{at_end}{bands}")
+}
+
 /// Where FLIP's frame difference in B is below PPM's: on each mesh, and at each ppc against
-/// PPM on the same mesh.
+/// PPM on the same mesh (at t_end, with the last-quarter bands).
 fn below_ppm(l: &Ladders) -> (String, String) {
     let mesh: Vec<String> = l
         .mesh_flip
         .iter()
         .filter_map(|f| l.mesh_ppm.iter().find(|p| p.n == f.n).map(|p| (f, p)))
-        .map(|(f, p)| {
-            format!(
-                "{0} x {0}: FLIP {1} vs PPM {2} ({3})",
-                f.n,
-                e2(f.fd[1]),
-                e2(p.fd[1]),
-                if f.fd[1] < p.fd[1] { "below" } else { "not below" }
-            )
-        })
+        .map(|(f, p)| format!("{0} x {0}: FLIP {1} vs PPM {2} ({3})", f.n, e2(f.fd[1]), e2(p.fd[1]), versus(f, p)))
         .collect();
     let ppc: Vec<String> = match &l.ppm_same_mesh {
-        Some(p) => l
-            .ppc
-            .iter()
-            .map(|f| format!("{} ppc: {} ({})", f.ppc, e2(f.fd[1]), if f.fd[1] < p.fd[1] { "below" } else { "not below" }))
-            .collect(),
+        Some(p) => l.ppc.iter().map(|f| format!("{} ppc: {} ({})", f.ppc, e2(f.fd[1]), versus(f, p))).collect(),
         None => Vec::new(),
     };
     (mesh.join("; "), ppc.join("; "))
@@ -324,8 +330,9 @@ fn ladders(f: &Findings) -> String {
     format!(
         "**Converged yardsticks (issue 11 item 5).** Is FLIP's frame difference particle noise that more particles remove, and \
          does it fall below PPM's? Each rung is a stationary and a moving run (U the even-cell frame nearest omega R) to t = {t} \
-         with one step (Courant 0.5 at U + omega R); the frame difference is measured at t = {t} and t/2, where the frame has \
-         carried the eddy a whole (even) number of cells: the shift back is then exact, with no interpolation to smooth either \
+         with one step (Courant 0.5 at U + omega R); the frame difference is measured at t = {t}, t/2 and at the other sample \
+         times of the history below, each where the frame has carried the eddy a whole number of cells (the band is its \
+         spread over the samples of the last quarter): the shift back is then exact, with no interpolation to smooth either \
          method (outside the eddy the flow is uniform, so FLIP's particle offsets there change nothing; the eddy's own particles \
          rotate and do not return to their offsets). Exponents are least-squares slopes in log-log with their standard errors; \
          a slope not at least twice its error is a bound.\n\n\
@@ -346,6 +353,108 @@ fn ladders(f: &Findings) -> String {
         m_fw = slope_text(&l.mesh_slope_flip[1]),
         m_p = slope_text(&l.mesh_slope_ppm[0]),
         m_pw = slope_text(&l.mesh_slope_ppm[1]),
+    )
+}
+
+/// FLIP's rung with the default 9 particles per cell on the sweep's mesh.
+fn default_rung(l: &Ladders) -> Option<&Rung> {
+    l.ppc.iter().find(|r| r.ppc == 9).or(l.ppc.first())
+}
+
+fn twin<'a>(l: &'a Ladders, m: Method, kind: &str) -> Option<&'a TwinFinding> {
+    l.twins.iter().find(|t| t.method == m && t.kind == kind)
+}
+
+fn band_text(b: &Band) -> String {
+    format!("{} [{}, {}]", e2(b.mean), e2(b.min), e2(b.max))
+}
+
+/// The history table: each sample time, FLIP's frame difference of B at each ppc with the
+/// exponent against ppc, PPM's on the same mesh and the twins'.
+fn history_table(l: &Ladders) -> String {
+    let mut header: Vec<String> = vec!["t".into()];
+    header.extend(l.ppc.iter().map(|r| format!("FLIP {} ppc", r.ppc)));
+    header.push("exponent vs ppc".into());
+    header.push("PPM".into());
+    header.extend(l.twins.iter().map(|t| format!("{} twin {} {:.0e}", t.method.title(), t.kind, t.size)));
+    let mut t = Table::new(header);
+    for (i, at) in l.ppc_slope_history.iter().enumerate() {
+        let value = |h: &[[f64; 4]]| h.get(i).map_or("n/a".into(), |p| e2(p[2]));
+        let mut row = vec![format!("{:.2}", at.t)];
+        row.extend(l.ppc.iter().map(|r| value(&r.fd_history)));
+        row.push(slope_text(&at.slope));
+        row.push(l.ppm_same_mesh.as_ref().map_or("n/a".into(), |p| value(&p.fd_history)));
+        // The twins sample their own times (no frame): the nearest one.
+        row.extend(l.twins.iter().map(|tw| {
+            tw.fd_history.iter().min_by(|a, b| (a[0] - at.t).abs().total_cmp(&(b[0] - at.t).abs())).map_or("n/a".into(), |p| e2(p[2]))
+        }));
+        t = t.row(row);
+    }
+    t.markdown()
+}
+
+/// Whether a difference that no frame motion made grows to the size of the frame difference:
+/// the jitter twin's difference at t_end over the default rung's frame difference.
+pub fn twin_ratio(l: &Ladders) -> f64 {
+    match (twin(l, Method::Flip, "jitter"), default_rung(l)) {
+        (Some(t), Some(r)) => t.fd[1] / r.fd[1],
+        _ => f64::NAN,
+    }
+}
+
+/// Why FLIP's frame difference does not fall with particles per cell: its history, the
+/// exponent against ppc at each time, and the twins.
+fn diagnosis(f: &Findings) -> String {
+    let l = &f.ladders;
+    let Some(r9) = default_rung(l) else { return String::new() };
+    let first = l.ppc_slope_history.first();
+    let s_first = first.map_or("n/a".into(), |a| slope_text(&a.slope));
+    let t_first = first.map_or(f64::NAN, |a| a.t);
+    let falls_early = first.and_then(|a| a.slope).is_some_and(|s| s.value + 2.0 * s.se < 0.0);
+    let ratio = twin_ratio(l);
+    let tw = |m: Method, kind: &str| {
+        twin(l, m, kind).map_or("n/a".into(), |t| format!("{} (last quarter {})", e2(t.fd[1]), band_text(&t.late_b)))
+    };
+    let h0 = r9.fd_history.first().map_or(f64::NAN, |h| h[2]);
+    let amplified = ratio > 0.5;
+    let verdict = if amplified {
+        format!(
+            "A displacement of FLIP's particles by {jit:.0e} of their spacing, with no frame motion at all, grows to {ratio:.2} of the frame difference by t = {t}: the frame difference at t = {t} measures how far the eddy's unstable shear layers carry any difference, not the size of the particle noise that seeds it. More particles change the seed; the amplification (the history's growth, the same for every ppc and for the twins) and its saturation near the field's own norm do not depend on it, so the frame difference at t = {t} cannot fall with ppc.",
+            jit = TWIN_JITTER,
+            t = l.t_end,
+        )
+    } else {
+        format!(
+            "The jitter twin's difference stays at {ratio:.2} of the frame difference at t = {t}: the eddy's own amplification of a perturbation does not account for the frame difference by itself.",
+            t = l.t_end
+        )
+    };
+    let early = if falls_early {
+        format!("At the first sample (t = {t_first:.2}), before the growth saturates, the frame difference does fall with ppc (exponent {s_first}): there the particle noise is the seed the paper means.")
+    } else {
+        format!(
+            "Even at the first sample (t = {t_first:.2}; FLIP 9 ppc {}) the difference does not fall with ppc (exponent {s_first}): the seed itself is not particle noise but the part of FLIP's error that ppc does not touch (the Lagrangean phase and the projection on a grid the eddy moves across, which differ between the frames at every particle count).",
+            e2(h0)
+        )
+    };
+    format!(
+        "**Why FLIP's frame difference does not fall with particles per cell.** Four candidates: the step (a frame change alters each run's own step), the sampling time, particle noise in the stationary run, and the grid part of the error. Both runs of every rung share one step and one step count, so no step difference enters the ladder; the step twin below shows what a step {step:.0e} longer does on its own. Each rung's frame difference is sampled at {k} times over the run (each where the frame has carried the eddy a whole number of cells), and twins are two stationary runs that differ only by a perturbation of the second: FLIP's particles displaced at random by {jit:.0e} of their spacing (`method.jitter`), or the step {step:.0e} longer (FLIP and PPM).\n\n\
+         ![frame difference history](frame_difference_history.png)\n\n{table}\n\
+         Exponent against ppc of the mean over the last quarter: {late}. Twins at t = {t}: FLIP jitter {tj}, FLIP step {tsf}, PPM \
+         step {tsp} (PPM's frame difference on the same mesh: {ppm}). FLIP 9 ppc's frame difference: {fd9} at t = {t}, over the \
+         last quarter {b9}.\n\n{verdict} {early}\n\n",
+        step = TWIN_STEP,
+        jit = TWIN_JITTER,
+        k = r9.fd_history.len(),
+        table = history_table(l),
+        late = slope_text(&l.ppc_slope_late),
+        t = l.t_end,
+        tj = tw(Method::Flip, "jitter"),
+        tsf = tw(Method::Flip, "step"),
+        tsp = tw(Method::Ppm, "step"),
+        ppm = l.ppm_same_mesh.as_ref().map_or("n/a".into(), |p| format!("{} (last quarter {})", e2(p.fd[1]), band_text(&p.late_b))),
+        fd9 = e2(r9.fd[1]),
+        b9 = band_text(&r9.late_b),
     )
 }
 
@@ -533,15 +642,39 @@ fn loop_claim(f: &Findings) -> Claim {
 
 fn ppc_claim(f: &Findings) -> Claim {
     let l = &f.ladders;
-    let values = |v: &[Rung]| v.iter().map(|r| format!("{}: {}", r.ppc, e2(r.fd[1]))).collect::<Vec<_>>().join(", ");
+    let values = |v: &[Rung]| {
+        v.iter().map(|r| format!("{}: {} (last quarter {})", r.ppc, e2(r.fd[1]), band_text(&r.late_b))).collect::<Vec<_>>().join(", ")
+    };
     let (mesh, _) = below_ppm(l);
+    let first = l.ppc_slope_history.first().and_then(|a| a.slope);
+    // 'yes': falls at t_end; 'partly': falls at the first sample only (the noise seeds the
+    // difference but the eddy's amplification hides it later); 'no' otherwise.
+    let agree = match (falls(&l.ppc_slope[0]), first.is_some_and(|s| s.value + 2.0 * s.se < 0.0)) {
+        (Agreement::Yes, _) => Agreement::Yes,
+        (_, true) => Agreement::Partly,
+        _ => Agreement::No,
+    };
     Claim {
         statement: "Eddy (Sec. IV.C): FLIP's frame difference is particle noise, falling with more particles per cell".into(),
         paper: "falls with more particles".into(),
-        flip: format!("frame difference B by ppc on {n} x {n}: {}; exponent {} (vorticity {})", values(&l.ppc), slope_text(&l.ppc_slope[0]), slope_text(&l.ppc_slope[1]), n = f.n),
+        flip: format!(
+            "frame difference B by ppc on {n} x {n} at t = {t}: {}; exponent {} (vorticity {}; last-quarter mean {}; at the first sample {})",
+            values(&l.ppc),
+            slope_text(&l.ppc_slope[0]),
+            slope_text(&l.ppc_slope[1]),
+            slope_text(&l.ppc_slope_late),
+            l.ppc_slope_history.first().map_or("n/a".into(), |a| slope_text(&a.slope)),
+            n = f.n,
+            t = l.t_end,
+        ),
         ppm: format!("{n} x {n}: {}; on each mesh: {mesh}", l.ppm_same_mesh.as_ref().map_or("n/a".into(), |p| e2(p.fd[1])), n = f.n),
-        agree: falls(&l.ppc_slope[0]),
-        note: "Least-squares exponent of the frame difference of B against ppc in log-log, with its standard error; 'yes' when it is below zero by more than twice its error.".into(),
+        agree,
+        note: format!(
+            "Least-squares exponent of the frame difference of B against ppc in log-log, with its standard error; 'yes' when it is below zero by more than twice its error at t = {t}, 'partly' when only at the first sample. A stationary twin whose particles are displaced by {jit:.0e} of their spacing differs from its unperturbed run by {ratio:.2} of the 9-ppc frame difference at t = {t}: the eddy's shear layers amplify any difference to that size, whatever seeds it.",
+            t = l.t_end,
+            jit = TWIN_JITTER,
+            ratio = twin_ratio(l),
+        ),
     }
 }
 

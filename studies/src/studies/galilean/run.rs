@@ -1,7 +1,7 @@
 //! One case in memory, reduced to numbers: an eddy sweep to its frame differences, symmetry
 //! errors and heating per frame velocity; a loop run to its energy and potential errors.
 
-use super::plan::{Case, EddySweep, LoopRun, REVOLUTION};
+use super::plan::{Case, EddySweep, LoopRun, Purpose, REVOLUTION};
 use crate::frames::{frame_difference, symmetry_error};
 use crate::study::{run_case, trapezoid, Run, Snapshot, StudyError};
 use serde::{Deserialize, Serialize};
@@ -25,6 +25,11 @@ pub struct EddyRow {
     pub total: f64,
     pub e_mag_ratio: f64,
     pub steps: f64,
+    /// The frame difference against U = 0 (vorticity, B, delta A_z) at each of the case's
+    /// sample times after t = 0 (`t` beside it): the history of the difference (ladders and
+    /// twins only).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub fd_history: Vec<[f64; 4]>,
 }
 
 /// An eddy sweep: one row per frame velocity, and each run's wall time (a measurement of this
@@ -94,7 +99,8 @@ fn looped(l: &LoopRun, progress: bool) -> Result<LoopResult, StudyError> {
 
 fn eddy(e: &EddySweep, progress: bool) -> Result<SweepResult, StudyError> {
     use rayon::prelude::*;
-    let runs: Vec<Run> = e.frames.par_iter().map(|&u| run_case(&e.spec(u), progress)?.completed()).collect::<Result<_, _>>()?;
+    let runs: Vec<Run> =
+        e.frames.par_iter().enumerate().map(|(k, &u)| run_case(&e.spec(u, k), progress)?.completed()).collect::<Result<_, _>>()?;
     let wall_s = runs.iter().map(|r| r.number("wall_s").unwrap_or(f64::NAN)).collect();
     Ok(SweepResult { rows: rows(e, &runs), wall_s })
 }
@@ -116,6 +122,8 @@ fn rows(e: &EddySweep, runs: &[Run]) -> Vec<EddyRow> {
     let (base, top) = (&runs[0], &runs[runs.len() - 1]);
     let u_top = e.frames[e.frames.len() - 1];
     let (t, th) = (e.t_end, 0.5 * e.t_end);
+    // The sweeps keep their half and end only (their stored records hold no history).
+    let samples = if e.purpose == Purpose::Sweep { Vec::new() } else { e.sample_times() };
     runs.iter()
         .zip(&e.frames)
         .map(|(c, &u)| {
@@ -134,6 +142,13 @@ fn rows(e: &EddySweep, runs: &[Run]) -> Vec<EddyRow> {
                 total: trapezoid(&c.column("t"), &c.column("ohmic")),
                 e_mag_ratio: metric("e_mag_final_over_initial"),
                 steps: c.number("steps").unwrap_or(f64::NAN),
+                fd_history: samples
+                    .iter()
+                    .map(|&ts| {
+                        let d = difference(base, c, ts, u, 0.0);
+                        [ts, d[0], d[1], d[2]]
+                    })
+                    .collect(),
             }
         })
         .collect()

@@ -1,9 +1,12 @@
 //! The eddy's claims against the paper.
 
-use super::super::analysis::Findings;
-use super::super::plan::TOLERANCE;
-use super::{cost_ratios, mesh_text, sci};
+use super::super::analysis::{Findings, Ladder, ACCURACY, QUANTITIES};
+use super::super::plan::{Method, PAPER_PEAK_TIME};
+use super::{cost_ratios, needed_text, reference_text, sci};
 use crate::study::{fixed, signed_pct, Agreement, Claim};
+
+/// How close to the paper's t = 7.5 FLIP's peak must come for "the same peak time".
+const PEAK_TIME_TOLERANCE: f64 = 0.5;
 
 pub fn claims(f: &Findings) -> Vec<Claim> {
     let mut v = frame_claims(f);
@@ -18,6 +21,8 @@ fn frame_claims(f: &Findings) -> Vec<Claim> {
     let (fl, pp) = (&f.frames.flip, &f.frames.ppm);
     let (flip_peak_diff, ppm_peak_diff) = (fl.ohmic_peak_relative_difference, pp.ohmic_peak_relative_difference);
     let frames_agree = flip_peak_diff.abs() < 0.10 && flip_peak_diff.abs() < ppm_peak_diff.abs();
+    let peak_time = &f.resolution.references[3];
+    let peak_time_near = [fs, fm].iter().all(|r| (r.ohmic_peak_time - PAPER_PEAK_TIME).abs() <= PEAK_TIME_TOLERANCE);
     let fd_wins = [
         (pp.frame_difference_vorticity, fl.frame_difference_vorticity),
         (pp.frame_difference_b, fl.frame_difference_b),
@@ -44,18 +49,20 @@ fn frame_claims(f: &Findings) -> Vec<Claim> {
                 sci(fm.ohmic_end)
             ),
             ppm: format!("peak {} vs {} ({})", sci(ps.ohmic_peak), sci(pm.ohmic_peak), signed_pct(ppm_peak_diff)),
-            agree: if frames_agree {
-                Agreement::Yes
-            } else if flip_peak_diff.abs() < ppm_peak_diff.abs() {
-                Agreement::Partly
-            } else {
-                Agreement::No
+            agree: match (frames_agree, peak_time_near) {
+                (true, true) => Agreement::Yes,
+                (true, false) => Agreement::Partly,
+                _ if flip_peak_diff.abs() < ppm_peak_diff.abs() => Agreement::Partly,
+                _ => Agreement::No,
             },
             note: format!(
-                "FLIP's peak heating is frame-independent to {:.0}% (PPM's to {:.0}%), but it comes at t = {:.1}, not 7.5: the peak time is set by the growth of the secondary eddies, which depends on the unrecorded details of the paper's initial state and mesh.",
+                "FLIP's peak heating is frame-independent to {:.0}% (PPM's to {:.0}%); its peak comes at t = {:.1} on {n} x {n} ('yes' needs both frames within {PEAK_TIME_TOLERANCE} of the paper's {PAPER_PEAK_TIME}). The converged peak time: {}; FLIP's {n} x {n} peak time is {:.1} from it, so the peak time on the paper's mesh is a resolution error, not a property of the eddy.",
                 100.0 * flip_peak_diff.abs(),
                 100.0 * ppm_peak_diff.abs(),
-                0.5 * (fs.ohmic_peak_time + fm.ohmic_peak_time)
+                0.5 * (fs.ohmic_peak_time + fm.ohmic_peak_time),
+                reference_text(peak_time),
+                (fs.ohmic_peak_time - peak_time.value).abs(),
+                n = f.mesh,
             ),
         },
         Claim {
@@ -101,6 +108,7 @@ fn heating_claims(f: &Findings) -> Vec<Claim> {
     let (fl, pp) = (&f.frames.flip, &f.frames.ppm);
     let (s, m) = (f.ppm_over_flip_peak.stationary, f.ppm_over_flip_peak.moving);
     let ppm_peak_diff = pp.ohmic_peak_relative_difference;
+    let peak = &f.resolution.references[2];
     let sym_holds = pm.symmetry_error_vorticity > fm.symmetry_error_vorticity && pm.symmetry_error_b > fm.symmetry_error_b;
     vec![
         Claim {
@@ -115,7 +123,14 @@ fn heating_claims(f: &Findings) -> Vec<Claim> {
             } else {
                 Agreement::No
             },
-            note: format!("PPM heats less, as the paper says, but by a factor of {:.1}, not 10: this PPM remap (split sweeps on a rectilinear mesh, re-projected B) smears the current sheets less than the paper's PLUTO did, or the paper's FLIP heated more; the paper gives too little to tell which.", 1.0 / s),
+            note: format!(
+                "PPM heats less, as the paper says, but by a factor of {:.1}, not 10: this PPM remap (split sweeps on a rectilinear mesh, re-projected B) smears the current sheets less than the paper's PLUTO did, or the paper's FLIP heated more; the paper gives too little to tell which. Against the converged peak heating ({}) FLIP's stationary peak is {:.2} of it, PPM's {:.2}: both are under-resolved on {n} x {n}.",
+                1.0 / s,
+                reference_text(peak),
+                fs.ohmic_peak / peak.value,
+                ps.ohmic_peak / peak.value,
+                n = f.mesh,
+            ),
         },
         Claim {
             statement: "PLUTO's heating drops by 40-50% in the moving frame; FLIP's does not".into(),
@@ -190,46 +205,54 @@ fn cost_claim(f: &Findings) -> Claim {
     }
 }
 
+/// Grid points over the paper's mesh PPM needs in a frame (infinite beyond the ladder).
+fn needed_ratio(lad: &Ladder) -> f64 {
+    lad.needed_grid_point_ratio.unwrap_or(f64::INFINITY)
+}
+
 fn grid_points_claim(f: &Findings) -> Claim {
     let n = f.mesh;
     let (ls, lm) = (&f.resolution.stationary, &f.resolution.moving);
-    let (rs, found_s) = ls.points_ratio();
-    let (rm, found_m) = lm.points_ratio();
-    let need = |r: f64, found: bool| if found { format!("{r:.1}x") } else { format!("more than {r:.1}x") };
-    let eq = |v: Option<f64>| v.map_or("beyond the ladder".into(), |v| format!("N ≈ {v:.0} ({:.1}x)", (v / n as f64).powi(2)));
+    let (rs, rm) = (needed_ratio(ls), needed_ratio(lm));
+    // The yardstick holds where every accuracy quantity's reference converged and FLIP's
+    // distance from it exceeds the reference's uncertainty.
+    let sound = [ls, lm].iter().all(|l| l.accuracy.iter().all(|a| a.reference_converged && a.flip_distance_resolved));
+    let dist = |l: &Ladder| {
+        l.accuracy
+            .iter()
+            .map(|a| {
+                format!(
+                    "{} {}",
+                    if a.quantity == "ohmic_total" { "Q" } else { "gain" },
+                    signed_pct(a.flip_distance_relative).trim_start_matches('+')
+                )
+            })
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    let refs: Vec<String> =
+        ACCURACY.iter().map(|&k| format!("{} {}", QUANTITIES[k].1, reference_text(&f.resolution.references[k]))).collect();
     Claim {
         statement: "PLUTO needs more than twice the grid points for FLIP's accuracy".into(),
         paper: "> 2x".into(),
-        flip: format!("{n} x {n}: total heat Q {} (stationary), {} (moving)", sci(ls.flip.ohmic_total), sci(lm.flip.ohmic_total)),
+        flip: format!("{n} x {n}: distance from the reference stationary {}, moving {}", dist(ls), dist(lm)),
         ppm: format!(
-            "Q and field-energy gain ≥ {:.0}% of FLIP's at {} stationary, {} moving; equal Q at {} (stationary), {} (moving)",
-            100.0 * (1.0 - TOLERANCE),
-            mesh_text(ls.match_integral, n),
-            mesh_text(lm.match_integral, n),
-            eq(ls.equal_ohmic_total_mesh),
-            eq(lm.equal_ohmic_total_mesh)
+            "reaches FLIP's distance in both quantities at {} (stationary), {} (moving)",
+            needed_text(ls.needed_mesh, &ls.meshes(Method::Ppm), n),
+            needed_text(lm.needed_mesh, &lm.meshes(Method::Ppm), n)
         ),
-        agree: if rs.min(rm) > 2.0 || (!found_s && !found_m && rs > 2.0) {
-            Agreement::Yes
-        } else if rs.min(rm) > 1.0 {
-            Agreement::Partly
-        } else {
-            Agreement::No
+        agree: match (sound, rs.min(rm) > 2.0, rs.max(rm) > 2.0) {
+            (true, true, _) => Agreement::Yes,
+            (true, false, true) | (false, true, _) => Agreement::Partly,
+            _ => Agreement::No,
         },
         note: format!(
-            "by the Q-and-gain criterion PPM needs {} (stationary) and {} (moving) FLIP's grid points. The pointwise criterion (relative L2 difference of H(t) and e_mag(t) below {:.0}%) is met: stationary {}, moving {}{}",
-            need(rs, found_s),
-            need(rm, found_m),
-            100.0 * TOLERANCE,
-            mesh_text(ls.match_pointwise, n),
-            mesh_text(lm.match_pointwise, n),
-            if ls.match_pointwise.is_none() || lm.match_pointwise.is_none() {
-                format!(
-                    "; the histories' shape is set by the unstable shear layer and does not converge pointwise (FLIP's own two frames differ by {:.0}% in H(t)).",
-                    100.0 * f.frames.flip.ohmic_history_l2
-                )
+            "measured against the converged reference, not against FLIP at {n} x {n}: {}. {}",
+            refs.join("; "),
+            if sound {
+                "Both references converged and FLIP's distance from each exceeds its uncertainty, so the count stands.".to_string()
             } else {
-                ".".into()
+                "Not every reference converged or FLIP's distance lies within a reference's uncertainty: the count is what this ladder shows, not a converged one ('partly' at best).".to_string()
             }
         ),
     }
