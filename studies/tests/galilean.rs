@@ -51,6 +51,46 @@ fn ladders(f: &Value) {
     }
 }
 
+/// The frame difference's history, its band, and the twins (two stationary runs, one perturbed).
+fn diagnosis(f: &Value, claims: &[Value]) {
+    let l = &f["ladders"];
+    let t_end = num(&l["t_end"]);
+    for r in rows(&l["ppc"]).iter().chain(rows(&l["mesh_ppm"])) {
+        let h = rows(&r["fd_history"]);
+        assert_eq!(h.len(), 4, "quick ladders sample four times: {r}");
+        let t: Vec<f64> = h.iter().map(|p| num(&p[0])).collect();
+        assert!(t.windows(2).all(|w| w[1] > w[0]) && (t[3] - t_end).abs() < 1e-9, "sample times {t:?}");
+        // The history's last sample is the frame difference at t_end.
+        assert_eq!(num(&h[3][2]), num(&r["fd"][1]));
+        let b = &r["late_b"];
+        assert!(num(&b["min"]) <= num(&b["mean"]) && num(&b["mean"]) <= num(&b["max"]), "band {b}");
+    }
+    let twins = rows(&l["twins"]);
+    assert_eq!(twins.len(), 3, "FLIP jitter, FLIP step, PPM step");
+    let flip9 = rows(&l["ppc"]).iter().find(|r| num(&r["ppc"]) == 9.0).expect("the 9 ppc rung");
+    for t in twins {
+        // No frame motion: a perturbation of 1e-6 spacings or a step 1e-3 longer leaves the
+        // runs far closer than the frame change does at a quarter revolution.
+        let d = num(&t["fd"][1]);
+        assert!(d > 0.0 && d < 1e-3 && d < 0.1 * num(&flip9["fd"][1]), "twin {t}");
+        // It grows (the eddy amplifies it).
+        let g = &t["growth"];
+        assert!(num(&g["value"]) - 2.0 * num(&g["se"]) > 0.0, "twin growth {g}");
+    }
+    // The particles-per-cell claim's verdict, recomputed from the exponents.
+    let (s_end, s_first) = (&l["ppc_slope"][0], &l["ppc_slope_history"][0]["slope"]);
+    let below = |s: &Value| num(&s["value"]) + 2.0 * num(&s["se"]) < 0.0;
+    let expect = if below(s_end) {
+        "yes"
+    } else if below(s_first) {
+        "partly"
+    } else {
+        "no"
+    };
+    let c = claims.iter().find(|c| c["statement"].as_str().unwrap().contains("particles per cell")).expect("ppc claim");
+    assert_eq!(c["agree"].as_str().unwrap(), expect, "{c}");
+}
+
 #[test]
 fn galilean_quick_sweep() {
     let out = std::env::temp_dir().join(format!("flipmhd-galilean-{}", std::process::id()));
@@ -61,6 +101,7 @@ fn galilean_quick_sweep() {
     let f = &s["findings"];
     field_loop(f);
     ladders(f);
+    diagnosis(f, rows(&s["claims"]));
     // The eddy: both stationary runs keep the pi symmetry to round-off; FLIP's peak heating
     // moves less with the frame than PPM's.
     let (fl, pp) = (&f["fixed"]["flip"], &f["fixed"]["ppm"]);
@@ -72,6 +113,7 @@ fn galilean_quick_sweep() {
         "field_loop_sweep.png",
         "frame_difference_ppc.png",
         "frame_difference_mesh.png",
+        "frame_difference_history.png",
         "field_loop_runs.csv",
         "ladders.csv",
     ] {

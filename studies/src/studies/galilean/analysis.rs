@@ -100,6 +100,22 @@ pub struct Rung {
     /// The frame difference of B over the samples of the last quarter of the run: its mean
     /// and band (the spread of the measure over the time it is taken at).
     pub late_b: Band,
+    /// The history's exponential growth rate (d ln fd_B / dt, per code time unit) over the
+    /// samples below [`SATURATED`], and the first sample time at or above it.
+    pub growth: Option<Slope>,
+    pub t_saturated: Option<f64>,
+}
+
+/// A difference of B this large (relative L2) is no longer small: the history has left its
+/// exponential growth.
+pub const SATURATED: f64 = 0.1;
+
+/// Growth rate and saturation time of a difference history (t, vorticity, B, delta A_z).
+fn growth(history: &[[f64; 4]]) -> (Option<Slope>, Option<f64>) {
+    let small: Vec<(f64, f64)> =
+        history.iter().take_while(|h| h[2] < SATURATED).filter(|h| h[2] > 0.0).map(|h| (h[0], h[2].ln())).collect();
+    let rate = (small.len() >= 3).then(|| fit::line(&small)).flatten().map(|l| Slope { value: l.slope, se: l.slope_se, points: l.n });
+    (rate, history.iter().find(|h| h[2] >= SATURATED).map(|h| h[0]))
 }
 
 /// A twin: two stationary runs, the second perturbed; its "frame difference" is the
@@ -113,6 +129,8 @@ pub struct TwinFinding {
     pub fd: [f64; 3],
     pub fd_history: Vec<[f64; 4]>,
     pub late_b: Band,
+    pub growth: Option<Slope>,
+    pub t_saturated: Option<f64>,
 }
 
 /// The exponent of the frame difference of B against ppc at one sample time.
@@ -314,6 +332,8 @@ fn rungs(done: &[Done<Case, CaseResult>]) -> Vec<Rung> {
                     sym: mv.row.sym_end,
                     peak_rel: mv.peak_rel,
                     late_b: late_band(&mv.row.fd_history, e.t_end),
+                    growth: growth(&mv.row.fd_history).0,
+                    t_saturated: growth(&mv.row.fd_history).1,
                     fd_history: mv.row.fd_history.clone(),
                 })
             }
@@ -337,6 +357,8 @@ fn twins(done: &[Done<Case, CaseResult>]) -> Vec<TwinFinding> {
                     size,
                     fd: second.fd_end,
                     late_b: late_band(&second.fd_history, e.t_end),
+                    growth: growth(&second.fd_history).0,
+                    t_saturated: growth(&second.fd_history).1,
                     fd_history: second.fd_history.clone(),
                 })
             }

@@ -1,6 +1,6 @@
 //! The galilean REPORT.md section, its claims and its data tables.
 
-use super::analysis::{max_over, min_over, Band, EddyFinding, Findings, Ladders, LoopFinding, Rung, Slope, Sweep, TwinFinding};
+use super::analysis::{max_over, min_over, Band, EddyFinding, Findings, Ladders, LoopFinding, Rung, Slope, Sweep, TwinFinding, SATURATED};
 
 use super::plan::{Method, COURANT, OMEGA_R, TWIN_JITTER, TWIN_STEP};
 use crate::study::format::measured;
@@ -416,33 +416,67 @@ fn diagnosis(f: &Findings) -> String {
         twin(l, m, kind).map_or("n/a".into(), |t| format!("{} (last quarter {})", e2(t.fd[1]), band_text(&t.late_b)))
     };
     let h0 = r9.fd_history.first().map_or(f64::NAN, |h| h[2]);
-    let amplified = ratio > 0.5;
-    let verdict = if amplified {
+    let rate = |g: &Option<Slope>| g.map_or("n/a (fewer than 3 samples below 0.1)".into(), |s| measured(s.value, s.se));
+    let twin_rates: Vec<String> = l.twins.iter().map(|t| format!("{} {} twin {}", t.method.title(), t.kind, rate(&t.growth))).collect();
+    let ppm_rate = l.ppm_same_mesh.as_ref().map_or("n/a".into(), |p| rate(&p.growth));
+    let t_sat_max = l.ppc.iter().map(|r| r.t_saturated.unwrap_or(f64::INFINITY)).fold(0.0, f64::max);
+    let all_saturated = t_sat_max <= 0.75 * l.t_end;
+    let growth_text = format!(
+        "The difference grows exponentially before it saturates: FLIP 9 ppc's frame difference at {} per unit time (least squares of ln \
+         of the samples below {SATURATED}), reaching {SATURATED} at t = {}; PPM's frame difference at {ppm_rate}; {}.",
+        rate(&r9.growth),
+        r9.t_saturated.map_or("(never)".into(), |t| format!("{t:.2}")),
+        twin_rates.join(", "),
+    );
+    let saturation = if all_saturated {
         format!(
-            "A displacement of FLIP's particles by {jit:.0e} of their spacing, with no frame motion at all, grows to {ratio:.2} of the frame difference by t = {t}: the frame difference at t = {t} measures how far the eddy's unstable shear layers carry any difference, not the size of the particle noise that seeds it. More particles change the seed; the amplification (the history's growth, the same for every ppc and for the twins) and its saturation near the field's own norm do not depend on it, so the frame difference at t = {t} cannot fall with ppc.",
-            jit = TWIN_JITTER,
-            t = l.t_end,
+            "Every ppc rung has reached {SATURATED} by t = {t_sat_max:.2} (at most three quarters of the run): the value at t = {t} \
+             and the band over the last quarter are the saturated level, where the difference is set by the flow (where the \
+             secondary eddies and current sheets lie) and no longer by the seed.",
+            t = l.t_end
+        )
+    } else {
+        format!("Not every rung saturates before the last quarter (latest {SATURATED} crossing: {t_sat_max:.2}).")
+    };
+    let seed = match first.and_then(|a| a.slope) {
+        Some(s) if falls_early => {
+            let (lo, hi) = (l.ppc.first().map_or(1.0, |r| r.ppc as f64), l.ppc.last().map_or(1.0, |r| r.ppc as f64));
+            let factor = (hi / lo).powf(-s.value);
+            let delay = r9.growth.map_or(f64::NAN, |g| factor.ln() / g.value);
+            format!(
+                "The seed does fall with ppc: at the first sample (t = {t_first:.2}) the exponent is {s_first}, so from {lo} to {hi} ppc \
+                 the seed shrinks by a factor {factor:.1}, which at the growth rate above delays saturation by only {delay:.1} time \
+                 units. More particles shrink the seed the paper means, but too little to keep the amplified difference small for a \
+                 whole revolution."
+            )
+        }
+        _ => format!(
+            "Even at the first sample (t = {t_first:.2}; FLIP 9 ppc {}) the difference does not fall with ppc (exponent {s_first}): \
+             the seed itself is not particle noise but the part of FLIP's error that ppc does not touch (the Lagrangean phase and \
+             the projection on a grid the eddy moves across, which differ between the frames at every particle count).",
+            e2(h0)
+        ),
+    };
+    let twins_text = if ratio > 0.5 {
+        format!(
+            "A displacement of FLIP's particles by {TWIN_JITTER:.0e} of their spacing, with no frame motion, grows to {ratio:.2} of the \
+             frame difference by t = {t}: the eddy amplifies any difference to that size.",
+            t = l.t_end
         )
     } else {
         format!(
-            "The jitter twin's difference stays at {ratio:.2} of the frame difference at t = {t}: the eddy's own amplification of a perturbation does not account for the frame difference by itself.",
+            "The twins start from far smaller differences (the jitter twin reaches {ratio:.1e} of the frame difference by t = {t}) and \
+             grow at the same rate: the amplification is the eddy's, not the frame's; the frame motion only provides a larger seed.",
             t = l.t_end
         )
     };
-    let early = if falls_early {
-        format!("At the first sample (t = {t_first:.2}), before the growth saturates, the frame difference does fall with ppc (exponent {s_first}): there the particle noise is the seed the paper means.")
-    } else {
-        format!(
-            "Even at the first sample (t = {t_first:.2}; FLIP 9 ppc {}) the difference does not fall with ppc (exponent {s_first}): the seed itself is not particle noise but the part of FLIP's error that ppc does not touch (the Lagrangean phase and the projection on a grid the eddy moves across, which differ between the frames at every particle count).",
-            e2(h0)
-        )
-    };
+    let verdict = format!("{growth_text} {saturation} {seed} {twins_text}");
     format!(
         "**Why FLIP's frame difference does not fall with particles per cell.** Four candidates: the step (a frame change alters each run's own step), the sampling time, particle noise in the stationary run, and the grid part of the error. Both runs of every rung share one step and one step count, so no step difference enters the ladder; the step twin below shows what a step {step:.0e} longer does on its own. Each rung's frame difference is sampled at {k} times over the run (each where the frame has carried the eddy a whole number of cells), and twins are two stationary runs that differ only by a perturbation of the second: FLIP's particles displaced at random by {jit:.0e} of their spacing (`method.jitter`), or the step {step:.0e} longer (FLIP and PPM).\n\n\
          ![frame difference history](frame_difference_history.png)\n\n{table}\n\
          Exponent against ppc of the mean over the last quarter: {late}. Twins at t = {t}: FLIP jitter {tj}, FLIP step {tsf}, PPM \
          step {tsp} (PPM's frame difference on the same mesh: {ppm}). FLIP 9 ppc's frame difference: {fd9} at t = {t}, over the \
-         last quarter {b9}.\n\n{verdict} {early}\n\n",
+         last quarter {b9}.\n\n{verdict}\n\n",
         step = TWIN_STEP,
         jit = TWIN_JITTER,
         k = r9.fd_history.len(),
