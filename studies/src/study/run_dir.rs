@@ -178,7 +178,8 @@ fn commit() -> &'static str {
     COMMIT.get_or_init(crate::run::commit)
 }
 
-/// The checkpoints of one run of a case: its directory, held under a lock while the run goes.
+/// The checkpoints of one run of a case: its directory, made at the first checkpoint (a
+/// short run writes nothing) and held under a lock from then on.
 pub struct CaseRun {
     label: String,
     dir: PathBuf,
@@ -186,12 +187,35 @@ pub struct CaseRun {
     last: Instant,
     /// Snapshots on disk (the first `stored` of the run's).
     stored: usize,
-    _lock: std::fs::File,
+    /// The directory's lock, once taken; `Off` where another run holds it.
+    lock: Lock,
+}
+
+enum Lock {
+    NotYet,
+    /// The open lock file (the lock goes with it).
+    Held {
+        _file: std::fs::File,
+    },
+    Off,
+}
+
+/// Open and take the lock of run directory `dir` (created), without waiting: `Off` where
+/// another run holds it.
+fn take_lock(dir: &Path) -> Result<Lock, StudyError> {
+    std::fs::create_dir_all(dir).map_err(|e| InputError::new(format!("run directory {}: cannot be created: {e}", dir.display())))?;
+    let file = std::fs::OpenOptions::new()
+        .create(true)
+        .truncate(false)
+        .write(true)
+        .open(dir.join(".lock"))
+        .map_err(|e| InputError::new(format!("run directory {}: not writable: {e}", dir.display())))?;
+    Ok(if locked(&file) { Lock::Held { _file: file } } else { Lock::Off })
 }
 
 impl CaseRun {
-    /// The run directory of `spec` in the case running on this thread, locked; `None` outside
-    /// a case, with checkpoints off, or where another run holds the directory.
+    /// The run directory of `spec` in the case running on this thread (locked if it holds a
+    /// checkpoint); `None` outside a case, with checkpoints off, or where another run holds it.
     pub fn open(spec: &CaseSpec) -> Result<Option<CaseRun>, StudyError> {
         let (Some(case), Some(every)) = (current_case(), every()) else {
             return Ok(None);
@@ -205,18 +229,15 @@ impl CaseRun {
             .flatten()
             .map(|e| e.path().join(&name))
             .find(|d| d.join(checkpoint::FILE_NAME).is_file());
-        let dir = earlier.unwrap_or_else(|| case.join(name));
-        std::fs::create_dir_all(&dir).map_err(|e| InputError::new(format!("run directory {}: cannot be created: {e}", dir.display())))?;
-        let lock = std::fs::OpenOptions::new()
-            .create(true)
-            .truncate(false)
-            .write(true)
-            .open(dir.join(".lock"))
-            .map_err(|e| InputError::new(format!("run directory {}: not writable: {e}", dir.display())))?;
-        if !locked(&lock) {
+        let lock = match &earlier {
+            Some(dir) => take_lock(dir)?,
+            None => Lock::NotYet,
+        };
+        if matches!(lock, Lock::Off) {
             return Ok(None);
         }
-        Ok(Some(CaseRun { label: spec.label.clone(), dir, every, last: Instant::now(), stored: 0, _lock: lock }))
+        let dir = earlier.unwrap_or_else(|| case.join(name));
+        Ok(Some(CaseRun { label: spec.label.clone(), dir, every, last: Instant::now(), stored: 0, lock }))
     }
 
     /// The run continued from its checkpoint, with the snapshots it had taken, if the
@@ -296,16 +317,23 @@ impl CaseRun {
             checkpoint_bytes: (core.len() + backend.len()) as u64,
             checkpoints: 2,
         };
-        need.check(&self.dir, space::available(&self.dir)).map_err(StudyError::Input)
+        let existing = self.dir.ancestors().find(|d| d.is_dir()).unwrap_or(Path::new("."));
+        need.check(&self.dir, space::available(existing)).map_err(StudyError::Input)
     }
 
     /// Whether a checkpoint is due.
     pub fn due(&self) -> bool {
-        self.last.elapsed() >= self.every
+        !matches!(self.lock, Lock::Off) && self.last.elapsed() >= self.every
     }
 
     /// Write the snapshots not yet on disk, then the checkpoint that counts them.
     pub fn save(&mut self, sim: &Simulation, snapshots: &[Snapshot], scene: &str) -> Result<(), StudyError> {
+        if matches!(self.lock, Lock::NotYet) {
+            self.lock = take_lock(&self.dir)?;
+        }
+        if matches!(self.lock, Lock::Off) {
+            return Ok(());
+        }
         // A case that finished while this run (placed under it) goes removed what it could.
         std::fs::create_dir_all(&self.dir)?;
         for (k, s) in snapshots.iter().enumerate().skip(self.stored) {
@@ -388,11 +416,18 @@ mod tests {
         let spec = CaseSpec::new("r", "rt.toml", &[]);
         assert!(CaseRun::open(&spec).unwrap().is_none(), "outside a case nothing is written");
         in_case(case_dir(&out, "c"), || {
-            let first = CaseRun::open(&spec).unwrap().expect("the first run takes the directory");
-            assert!(CaseRun::open(&spec).unwrap().is_none(), "a second run of the same scene does not");
+            let mut first = CaseRun::open(&spec).unwrap().expect("a run in a case");
+            assert!(!first.dir.exists(), "nothing is written before the first checkpoint");
+            first.lock = take_lock(&first.dir).unwrap();
+            assert!(matches!(first.lock, Lock::Held { .. }));
+            assert!(matches!(take_lock(&first.dir).unwrap(), Lock::Off), "a second run of the same scene does not get it");
             drop(first);
-            assert!(CaseRun::open(&spec).unwrap().is_some());
-            in_case(case_dir(&out, "d"), || assert!(CaseRun::open(&spec).unwrap().unwrap().dir.starts_with(out.join("runs/d"))));
+            assert!(matches!(take_lock(&case_dir(&out, "c").join(run_name(&spec))).unwrap(), Lock::Held { .. }));
+            in_case(case_dir(&out, "d"), || {
+                let run = CaseRun::open(&spec).unwrap().unwrap();
+                assert!(run.dir.starts_with(out.join("runs/d")));
+                take_lock(&run.dir).unwrap();
+            });
             assert!(CaseRun::open(&spec).unwrap().unwrap().dir.starts_with(out.join("runs/c")));
         });
         assert!(CASE.with(|c| c.borrow().is_none()));
