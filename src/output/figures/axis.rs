@@ -215,11 +215,15 @@ impl Ranged for Coord {
             Inner::Log(c) => {
                 let max_points = hint.max_num_points();
                 let ticks = c.key_points(hint);
-                if ticks.len() >= 2 {
-                    ticks
+                if ticks.len() >= MIN_LOG_TICKS {
+                    return ticks;
+                }
+                let range = c.range();
+                let finer = sub_decade_key_points(range.start, range.end, max_points);
+                if finer.len() > ticks.len() {
+                    finer
                 } else {
-                    let range = c.range();
-                    sub_decade_key_points(range.start, range.end, max_points)
+                    ticks
                 }
             }
         }
@@ -275,16 +279,21 @@ fn scientific(v: f64, digits: usize) -> String {
     }
 }
 
-/// Ticks of a log axis whose range holds fewer than two powers of ten: 1-2-5 or 1..9
-/// multiples of powers of ten inside [lo, hi], else evenly spaced ticks. plotters'
-/// `LogCoord` gives no tick there (0.3..0.9 has none; see the test
-/// `plotters_log_coord_has_no_ticks_inside_a_decade`).
+/// A log axis with fewer ticks than this from plotters gets the finer ticks of
+/// [`sub_decade_key_points`]: plotters gives powers of ten only, so an axis over one or two
+/// decades had one or two labels (a reader could not read a value off it).
+const MIN_LOG_TICKS: usize = 4;
+
+/// Ticks of a log axis over a range of a decade or two: 1-2-5 or 1..9 multiples of powers of
+/// ten inside [lo, hi] (the first set with at least [`MIN_LOG_TICKS`] and at most
+/// `max_points`), else evenly spaced ticks. plotters' `LogCoord` gives no tick inside a decade
+/// (0.3..0.9 has none; see the test `plotters_log_coord_has_no_ticks_inside_a_decade`).
 fn sub_decade_key_points(lo: f64, hi: f64, max_points: usize) -> Vec<f64> {
     let (a, b) = (lo.log10().floor() as i32, hi.log10().ceil() as i32);
     let in_range = |v: &f64| *v >= lo * (1.0 - 1e-9) && *v <= hi * (1.0 + 1e-9);
     for mantissas in [&[1.0, 2.0, 5.0][..], &[1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0]] {
         let ticks: Vec<f64> = (a..=b).flat_map(|k| mantissas.iter().map(move |m| times_pow10(*m, k))).filter(in_range).collect();
-        if ticks.len() >= 2 && ticks.len() <= max_points.max(2) {
+        if ticks.len() >= MIN_LOG_TICKS && ticks.len() <= max_points.max(MIN_LOG_TICKS) {
             return ticks;
         }
     }
@@ -352,6 +361,18 @@ mod tests {
         assert_eq!(ticks, vec![0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9]);
         let ticks = Span { lo: 0.25, hi: 0.9, log: true, names: None }.coord(10).key_points(10);
         assert!(ticks.len() >= 2 && ticks.iter().all(|t| (0.25..=0.9).contains(t)), "{ticks:?}");
+    }
+
+    #[test]
+    fn log_axes_over_a_decade_or_two_get_at_least_four_ticks() {
+        // plotters alone: 1e-8 and 1e-7 on the first, 0.05 and 0.1 on the second.
+        for (lo, hi) in [(5e-9, 8e-7), (0.03, 0.17), (28.0, 290.0)] {
+            let ticks = Span { lo, hi, log: true, names: None }.coord(10).key_points(10);
+            assert!(ticks.len() >= MIN_LOG_TICKS && ticks.len() <= 10, "{lo}..{hi}: {ticks:?}");
+            assert!(ticks.iter().all(|t| *t >= lo && *t <= hi), "{lo}..{hi}: {ticks:?}");
+        }
+        let ticks = Span { lo: 5e-9, hi: 8e-7, log: true, names: None }.coord(10).key_points(10);
+        assert_eq!(ticks, vec![5e-9, 1e-8, 2e-8, 5e-8, 1e-7, 2e-7, 5e-7]);
     }
 
     #[test]
