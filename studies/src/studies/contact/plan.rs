@@ -18,22 +18,7 @@ pub const B0: f64 = 0.25;
 /// Magnetic diffusivity of the resistive variant: grid Rm = u dx / eta = 30.
 pub const ETA: f64 = 8.0 / 30.0;
 
-/// A convection back end.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum Method {
-    Flip,
-    Ppm,
-}
-
-impl Method {
-    pub fn name(self) -> &'static str {
-        match self {
-            Method::Flip => "flip",
-            Method::Ppm => "ppm",
-        }
-    }
-}
+pub use crate::study::Method;
 
 /// One run of the contact scene.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]

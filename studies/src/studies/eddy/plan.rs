@@ -55,21 +55,7 @@ impl Plan {
     }
 }
 
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum Method {
-    Flip,
-    Ppm,
-}
-
-impl Method {
-    pub fn key(self) -> &'static str {
-        match self {
-            Method::Flip => "flip",
-            Method::Ppm => "ppm",
-        }
-    }
-}
+pub use crate::study::Method;
 
 /// What a case is for.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -143,7 +129,7 @@ impl Case {
 
 fn spec(method: Method, frame: usize, n: usize, snapshots: &[f64]) -> CaseSpec {
     let (name, scene) = FRAMES[frame];
-    let method = method.key();
+    let method = method.name();
     let list = snapshots.iter().map(|t| format!("{t:?}")).collect::<Vec<_>>().join(", ");
     CaseSpec::new(format!("{method} {name} {n}x{n}"), scene, &[])
         .with(format!("method.kind=\"{method}\""))

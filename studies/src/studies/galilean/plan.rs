@@ -25,31 +25,7 @@ pub fn loop_energy() -> f64 {
     0.5 * LOOP_AMPLITUDE * LOOP_AMPLITUDE * PI * LOOP_RADIUS * LOOP_RADIUS
 }
 
-/// A convection back end.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum Method {
-    Flip,
-    Ppm,
-}
-
-impl Method {
-    pub const ALL: [Method; 2] = [Method::Flip, Method::Ppm];
-
-    pub fn name(self) -> &'static str {
-        match self {
-            Method::Flip => "flip",
-            Method::Ppm => "ppm",
-        }
-    }
-
-    pub fn title(self) -> &'static str {
-        match self {
-            Method::Flip => "FLIP",
-            Method::Ppm => "PPM",
-        }
-    }
-}
+pub use crate::study::Method;
 
 /// What an eddy sweep is for.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]

@@ -3,24 +3,7 @@
 use crate::study::{CaseSpec, Options, StudyCase};
 use serde::{Deserialize, Serialize};
 
-/// A convection back end.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum Method {
-    Flip,
-    Ppm,
-}
-
-impl Method {
-    pub const ALL: [Method; 2] = [Method::Flip, Method::Ppm];
-
-    pub fn name(self) -> &'static str {
-        match self {
-            Method::Flip => "flip",
-            Method::Ppm => "ppm",
-        }
-    }
-}
+pub use crate::study::Method;
 
 /// What a case stresses, with the meaning of its parameter.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
