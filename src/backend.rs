@@ -118,6 +118,13 @@ pub trait Backend: Send {
     /// The back end's own arrays, for snapshots.
     fn arrays(&self) -> BackendArrays;
 
+    /// Wall time so far of the back end's own sub-phases, by name, each inside one phase of
+    /// [`crate::simulation::Phase`] (e.g. FLIP's particle sort inside the convection), for the
+    /// performance study; none by default.
+    fn sub_phases(&self) -> Vec<(&'static str, crate::simulation::Phase, std::time::Duration)> {
+        Vec::new()
+    }
+
     /// A checkpoint between two steps: the back end's state that the next step reads and the
     /// grid of the current time does not hold, with its counters, as bytes
     /// ([`crate::checkpoint::encode`]).

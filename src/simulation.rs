@@ -17,6 +17,9 @@ use crate::state::{FieldKind, GridState};
 use rayon::prelude::*;
 use std::time::Instant;
 
+mod clock;
+pub use clock::{Phase, PhaseClock};
+
 /// Columns every history.csv has, in order.
 pub const HISTORY_COLUMNS: &[&str] = &[
     "t",
@@ -184,6 +187,7 @@ pub struct Simulation {
     az: Vec<f64>,
     next_every: f64,
     snapshot_index: usize,
+    clock: PhaseClock,
 }
 
 /// A read-only view of a run between steps: what a driver reads.
@@ -216,6 +220,8 @@ pub struct State<'a> {
     pub poisson_solves: usize,
     /// Snapshots taken so far (during [`Event::Snapshot`]: the index of this one).
     pub snapshot: usize,
+    /// Wall time per phase of the step, where [`Simulation::time_phases`] turned it on.
+    pub phases: &'a PhaseClock,
 }
 
 impl State<'_> {
@@ -288,6 +294,7 @@ impl Simulation {
             az: Vec::new(),
             next_every: 0.0,
             snapshot_index: 0,
+            clock: PhaseClock::default(),
         };
         sim.start()?;
         sim.initial.copy_from(&sim.grid);
@@ -335,7 +342,14 @@ impl Simulation {
             az: &self.az,
             poisson_solves: self.projection.as_ref().map_or(0, |p| p.solves),
             snapshot: self.snapshot_index,
+            phases: &self.clock,
         }
+    }
+
+    /// Time the phases of every later step and history row ([`State::phases`]); the run's
+    /// numbers are the same with the clock on or off.
+    pub fn time_phases(&mut self) {
+        self.clock.turn_on();
     }
 
     fn current_totals(&self) -> Totals {
@@ -518,7 +532,9 @@ impl Simulation {
     /// between steps `grid` is the grid solution at the current time; the step returns having
     /// taken step 1 of t^{n+1}. Returns the time step taken.
     pub fn advance(&mut self) -> Result<f64, Trouble> {
+        self.clock.begin();
         let dt = self.time_step()?;
+        self.clock.lap(Phase::TimeStep);
         self.lagrangean_phase(dt)?;
         self.grid_to_particles()?;
         self.convection()?;
@@ -536,23 +552,32 @@ impl Simulation {
     fn particles_to_grid(&mut self) -> Result<(), Trouble> {
         let ctx = Ctx { physics: &self.settings.physics, mesh: &self.mesh, geom: &self.geom };
         self.backend.to_grid(&ctx, &mut self.grid)?;
+        self.clock.lap(Phase::ToGrid);
         project(self.projection.as_mut(), ctx.physics, &self.geom, &mut self.grid);
+        self.clock.lap(Phase::Projection);
         self.backend.projected(&ctx, &mut self.grid)?;
-        self.check_grid()
+        self.check_grid()?;
+        self.clock.lap(Phase::ToGrid);
+        Ok(())
     }
 
     /// Step 2: the Lagrangean phase (Eqs. 1-4 on the mesh moving with the fluid).
     fn lagrangean_phase(&mut self, dt: f64) -> Result<(), Trouble> {
         let params = StepParams { dt, theta: self.settings.method.theta };
         let (lag_mesh, lag_geom, lag) = (&mut self.lag_mesh, &mut self.lag_geom, &mut self.lag);
-        self.phase.advance(&self.settings.physics, params, &self.mesh, &self.geom, &self.grid, lag_mesh, lag_geom, lag)
+        self.phase.advance(&self.settings.physics, params, &self.mesh, &self.geom, &self.grid, lag_mesh, lag_geom, lag)?;
+        self.clock.lap(Phase::Lagrangean);
+        self.clock.split(Phase::Lagrangean, Phase::Pressure, self.phase.pressure_time());
+        Ok(())
     }
 
     /// Step 3: grid -> particles (back end: Eq. 24 or its alternatives, Eq. 36).
     fn grid_to_particles(&mut self) -> Result<(), Trouble> {
         let ctx = Ctx { physics: &self.settings.physics, mesh: &self.mesh, geom: &self.geom };
         let moved = Moved { mesh: &self.lag_mesh, geom: &self.lag_geom, state: &self.lag };
-        self.backend.to_particles(&ctx, &moved, &self.grid)
+        self.backend.to_particles(&ctx, &moved, &self.grid)?;
+        self.clock.lap(Phase::ToParticles);
+        Ok(())
     }
 
     /// Step 4: convection back to the Eulerian mesh (back end), or under Lagrangean motion
@@ -562,7 +587,9 @@ impl Simulation {
         if self.settings.motion == Motion::Eulerian {
             let ctx = Ctx { physics: &self.settings.physics, mesh: &self.mesh, geom: &self.geom };
             let moved = Moved { mesh: &self.lag_mesh, geom: &self.lag_geom, state: &self.lag };
-            return self.backend.convect(&ctx, &moved);
+            self.backend.convect(&ctx, &moved)?;
+            self.clock.lap(Phase::Convection);
+            return Ok(());
         }
         for c in 0..self.lag_mesh.ncells() {
             let k = convexity(&self.lag_mesh.corners(c));
@@ -579,6 +606,7 @@ impl Simulation {
             p.update_geometry(&self.geom)
                 .map_err(|_| Trouble::new(Place::Solver("projection"), "Laplacian", f64::NAN, "not positive definite"))?;
         }
+        self.clock.lap(Phase::Convection);
         Ok(())
     }
 
@@ -692,6 +720,7 @@ impl Simulation {
 
     /// Append a history row for the current state.
     fn record(&mut self, dt: f64) {
+        self.clock.begin();
         let tot = self.current_totals();
         self.totals = tot;
         let physics = &self.settings.physics;
@@ -719,6 +748,7 @@ impl Simulation {
         ];
         self.scene.history_values(&self.state().probe(), &mut row);
         self.history.rows.push(row);
+        self.clock.lap(Phase::Diagnostics);
         if let Some(e) = self.settings.output.every {
             while self.next_every <= self.t + 1e-12 * self.settings.t_end {
                 self.next_every += e;

@@ -26,6 +26,7 @@ use magnetic::{faraday_cell, Resistive};
 use pressure::PressureSystem;
 use rayon::prelude::*;
 use std::sync::Arc;
+use std::time::{Duration, Instant};
 use stress::{corner_force, Stress};
 
 /// Time step and implicitness of one phase.
@@ -48,6 +49,9 @@ pub struct LagrangeanPhase {
     predictor: Vec3Field,
     u_old: Vec3Field,
     gravity_work: Vec<f64>,
+    /// Wall time of the last implicit pressure solve (for the phase clock; two clock reads a
+    /// step).
+    pressure_time: Duration,
 }
 
 impl LagrangeanPhase {
@@ -66,6 +70,7 @@ impl LagrangeanPhase {
             predictor: Vec3Field::zeros(nv),
             u_old: Vec3Field::zeros(nv),
             gravity_work: vec![0.0; nv],
+            pressure_time: Duration::ZERO,
             topo,
         }
     }
@@ -73,6 +78,11 @@ impl LagrangeanPhase {
     /// Total pressure used in the last phase (gas + magnetic + bulk viscous), per cell.
     pub fn total_pressure(&self) -> &[f64] {
         &self.pstar
+    }
+
+    /// Wall time of the last phase's implicit pressure solve (zero without one).
+    pub fn pressure_time(&self) -> Duration {
+        self.pressure_time
     }
 
     /// Advance `start` on `mesh` by one step into `lag` on the moved mesh `lag_mesh`.
@@ -157,8 +167,10 @@ impl LagrangeanPhase {
         // Implicit total pressure.
         match self.pressure.as_mut() {
             Some(sys) => {
+                let t0 = Instant::now();
                 sys.solve(geom, dt, &self.stiffness, &self.ptot, &start.vmass, &self.predictor, &mut self.pstar)
                     .map_err(|_| Trouble::new(Place::Solver("pressure"), "pressure matrix", f64::NAN, "not positive definite"))?;
+                self.pressure_time = t0.elapsed();
             }
             None => self.pstar.copy_from_slice(&self.ptot),
         }

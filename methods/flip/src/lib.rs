@@ -34,6 +34,7 @@ use flipmhd::error::{InputError, Place, Trouble};
 use flipmhd::mesh::Mesh;
 use flipmhd::quadrature::integrate_initial;
 use flipmhd::scene::{params_table, parse_table, InitialCondition, Settings};
+use flipmhd::simulation::Phase;
 use flipmhd::state::{GridState, Vec3Field};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -171,6 +172,9 @@ pub struct Flip {
     cg_iterations: usize,
     cg_solves: usize,
     cg_worst_residual: f64,
+    /// Wall time of the cell sort (with the weights update) inside the convections so far,
+    /// for the phase clock (two clock reads a step).
+    sort_time: std::time::Duration,
 }
 
 impl Flip {
@@ -198,6 +202,7 @@ impl Flip {
             cg_iterations: 0,
             cg_solves: 0,
             cg_worst_residual: 0.0,
+            sort_time: std::time::Duration::ZERO,
         }
     }
 
@@ -505,7 +510,9 @@ impl Backend for Flip {
                 "cannot be located:",
             ));
         }
+        let t0 = std::time::Instant::now();
         self.sort(euler);
+        self.sort_time += t0.elapsed();
         Ok(())
     }
 
@@ -556,6 +563,10 @@ impl Backend for Flip {
             c.push(("inverse_residual_max", self.cg_worst_residual));
         }
         c
+    }
+
+    fn sub_phases(&self) -> Vec<(&'static str, Phase, std::time::Duration)> {
+        vec![("sort", Phase::Convection, self.sort_time)]
     }
 
     fn arrays(&self) -> BackendArrays {

@@ -5,6 +5,7 @@ pub mod contact;
 pub mod diffusion;
 pub mod eddy;
 pub mod galilean;
+pub mod performance;
 pub mod rt;
 pub mod stiff;
 pub mod work_precision;
@@ -19,6 +20,7 @@ static STUDIES: &[&dyn Entry] = &[
     &Typed(diffusion::Diffusion),
     &Typed(galilean::Galilean),
     &Typed(work_precision::WorkPrecision),
+    &Typed(performance::Performance),
 ];
 
 /// The study of a given name.

@@ -60,7 +60,7 @@ pub use fit::log_slope;
 pub use format::{fixed, signed_pct};
 pub use method::Method;
 pub use sampled::{log_crossing, trapezoid};
-pub use simulate::{run_case, scenes_dir, CaseSpec, Run, Snapshot};
+pub use simulate::{run_case, scenes_dir, simulation, CaseSpec, Run, Snapshot};
 pub use store::{Cost, Done};
 pub use table::Table;
 

@@ -124,6 +124,13 @@ pub fn scenes_dir() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes")
 }
 
+/// The simulation of a case at its start (for a driver that steps it itself, such as the
+/// performance study); bad input and trouble in the initial state are errors.
+pub fn simulation(spec: &CaseSpec) -> Result<Simulation, StudyError> {
+    let (resolved, backend) = prepare(spec)?;
+    Ok(Simulation::new(resolved, backend)?)
+}
+
 /// The resolved scene of a case and its back end.
 fn prepare(spec: &CaseSpec) -> Result<(Resolved, Box<dyn Backend>), StudyError> {
     let path = scenes_dir().join(&spec.scene);

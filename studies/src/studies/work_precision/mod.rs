@@ -33,7 +33,7 @@ mod tables;
 
 pub use analysis::{nice, time_at, Findings, Ladder, MeasureFindings, ProblemFindings, Reach, Rung};
 pub use measures::{Band, Measure};
-pub use plan::{Case, Method, Problem};
+pub use plan::{loop_energy, Case, Method, Problem};
 pub use run::{CaseResult, Measured};
 
 use crate::study::Timing;

@@ -1,0 +1,177 @@
+//! The performance cases: each a scene, a back end, a mesh and a thread count, run for a fixed
+//! number of steps (the cost per step) or to the scene's end (time to accuracy).
+
+use crate::studies::work_precision;
+use crate::study::{CaseSpec, Options, StudyCase};
+use serde::{Deserialize, Serialize};
+
+/// The field loop's measurement time (the "to t = 1.9": 1.9 n cells moved in x, not a
+/// whole number on the ladder, so FLIP's particles are not back at their starting offsets).
+pub const LOOP_T: f64 = 1.9;
+
+/// The whole-step scene of the benchmarks (`studies/benches/step.rs`): a uniform flow at
+/// (0.7, 0.3) with the oblique in-plane field (0.05, 0.02) in a periodic unit box, so that
+/// every transfer, the projection and the implicit pressure solve do their full work.
+const UNIFORM_SETS: [&str; 4] =
+    ["scene.params.velocity=[0.7, 0.3, 0.0]", "scene.params.field=[0.05, 0.02, 0.0]", "scene.t_end=1e9", "output.snapshots=[]"];
+
+/// What a case measures.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Family {
+    /// The benchmarks' uniform flow on an n x n mesh, a fixed number of steps: the phase
+    /// table, the cost exponent, the speed-up and the throughput.
+    Scaling,
+    /// The field loop on n x n/2 to t = 1.9: its wall time and the magnetic energy kept.
+    FieldLoop,
+    /// The oblique linear Alfven wave on n x n/2 for one period (work-precision's set-up): its
+    /// wall time and error norm.
+    AlfvenOblique,
+    /// The confined eddy on 50 x 50, stationary frame, a fixed number of steps.
+    Eddy,
+    /// The same in the moving frame.
+    EddyMoving,
+}
+
+impl Family {
+    pub fn key(self) -> &'static str {
+        match self {
+            Family::Scaling => "scaling",
+            Family::FieldLoop => "field_loop",
+            Family::AlfvenOblique => "alfven_oblique",
+            Family::Eddy => "eddy",
+            Family::EddyMoving => "eddy_moving",
+        }
+    }
+
+    /// The mesh (nx, ny) of resolution n.
+    pub fn mesh(self, n: usize) -> (usize, usize) {
+        match self {
+            Family::Scaling | Family::Eddy | Family::EddyMoving => (n, n),
+            Family::FieldLoop | Family::AlfvenOblique => (n, n / 2),
+        }
+    }
+}
+
+/// A convection back end.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Method {
+    Flip,
+    Ppm,
+}
+
+impl Method {
+    pub fn key(self) -> &'static str {
+        match self {
+            Method::Flip => "flip",
+            Method::Ppm => "ppm",
+        }
+    }
+
+    pub fn label(self) -> &'static str {
+        match self {
+            Method::Flip => "FLIP (9 particles per cell)",
+            Method::Ppm => "PPM",
+        }
+    }
+}
+
+/// One timed run.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Case {
+    pub family: Family,
+    pub method: Method,
+    /// Cells along x (the mesh is [`Family::mesh`]).
+    pub n: usize,
+    /// Threads of the pool the case runs on.
+    pub threads: usize,
+    /// Steps timed after one untimed warm-up step; None: the whole run to the scene's end,
+    /// every step timed.
+    pub steps: Option<usize>,
+    /// The plan the case belongs to (the quick plan's records never pass for the full one's).
+    pub quick: bool,
+}
+
+impl StudyCase for Case {
+    /// "scaling_flip_n256_2t", "quick_field_loop_ppm_n32_2t".
+    fn id(&self) -> String {
+        let q = if self.quick { "quick_" } else { "" };
+        format!("{q}{}_{}_n{}_{}t", self.family.key(), self.method.key(), self.n, self.threads)
+    }
+}
+
+impl Case {
+    /// The scene file and overrides of this case.
+    pub fn spec(&self) -> CaseSpec {
+        let label = self.id();
+        let (nx, ny) = self.family.mesh(self.n);
+        let kind = format!("method.kind=\"{}\"", self.method.key());
+        let mesh = [format!("mesh.nx={nx}"), format!("mesh.ny={ny}")];
+        let spec = match self.family {
+            Family::AlfvenOblique => {
+                // Work-precision's rung n (dt_max scaled with the cell), so both studies time one set-up.
+                let method = if self.method == Method::Flip { work_precision::Method::Flip } else { work_precision::Method::Ppm };
+                let rung = work_precision::Case { problem: work_precision::Problem::AlfvenOblique, method, n: self.n, quick: false };
+                let mut s = rung.spec();
+                s.label = label;
+                return s;
+            }
+            Family::Scaling => CaseSpec::new(label, "uniform.toml", &UNIFORM_SETS),
+            Family::FieldLoop => {
+                CaseSpec::new(label, "field_loop.toml", &[format!("scene.t_end={LOOP_T:?}").as_str(), "output.snapshots=[]"])
+            }
+            Family::Eddy => CaseSpec::new(label, "eddy.toml", &["output.snapshots=[]"]),
+            Family::EddyMoving => CaseSpec::new(label, "eddy_moving.toml", &["output.snapshots=[]"]),
+        };
+        mesh.into_iter().chain([kind]).fold(spec, |s, set| s.with(set))
+    }
+}
+
+/// Steps timed per scaling case: about the same work at every size (fewer at the largest,
+/// where one FLIP step moves 9.4 M particles), never fewer than two.
+fn scaling_steps(n: usize) -> usize {
+    match n {
+        0..=32 => 4,
+        33..=64 => 40,
+        65..=128 => 20,
+        129..=256 => 8,
+        257..=512 => 4,
+        _ => 2,
+    }
+}
+
+/// Every case: the scaling ladder on 1 and 2 threads, the eddy pair on 1 and 2 threads, and
+/// the time-to-accuracy ladders on 2 threads (the machine's cores).
+pub fn plan(options: &Options) -> Vec<Case> {
+    let quick = options.quick;
+    let methods = [Method::Flip, Method::Ppm];
+    let sizes: &[usize] = if quick { &[16, 32] } else { &[64, 128, 256, 512, 1024] };
+    let mut cases = Vec::new();
+    for &method in &methods {
+        for &n in sizes {
+            for threads in [1, 2] {
+                cases.push(Case { family: Family::Scaling, method, n, threads, steps: Some(scaling_steps(n)), quick });
+            }
+        }
+    }
+    let eddy_steps = if quick { 3 } else { 100 };
+    for family in [Family::Eddy, Family::EddyMoving] {
+        for &method in &methods {
+            for threads in [1, 2] {
+                let n = if quick { 16 } else { 50 };
+                cases.push(Case { family, method, n, threads, steps: Some(eddy_steps), quick });
+            }
+        }
+    }
+    let ladder: &[usize] = if quick { &[16, 32] } else { &[32, 64, 128, 256] };
+    for family in [Family::FieldLoop, Family::AlfvenOblique] {
+        for &method in &methods {
+            for &n in ladder {
+                cases.push(Case { family, method, n, threads: 2, steps: None, quick });
+            }
+        }
+    }
+    cases
+}

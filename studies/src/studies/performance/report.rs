@@ -1,0 +1,422 @@
+//! The performance study's REPORT.md section, its claim and its data tables.
+
+use super::analysis::{error_of, Findings, PhaseTable, Row, Target, PHASE_ROWS, QUIET_LOAD};
+use super::plan::{Family, Method};
+use super::reference as r;
+use crate::study::format::{fixed, sci};
+use crate::study::{Agreement, Claim, Section, Table};
+
+/// The report of the findings.
+pub fn report(f: &Findings) -> Section {
+    let markdown = [
+        intro(f),
+        "## Targets (issue 12)\n\n".into(),
+        targets_table(&f.targets).markdown(),
+        "\n## Reference figures beside this code\n\n".into(),
+        reference_table(f).markdown(),
+        "\n## Where the time goes: the phase table\n\n".into(),
+        phase_text(f),
+        "\n## Cost against cells, speed-up, throughput\n\n".into(),
+        scaling_text(f),
+        scaling_table(f).markdown(),
+        "\n## FLIP over PPM on the 50 x 50 eddy\n\n".into(),
+        eddy_table(f).markdown(),
+        "\n## Time to accuracy\n\n".into(),
+        accuracy_text(),
+        ladder_table(f).markdown(),
+        "\n".into(),
+        reach_table(f).markdown(),
+        "\nFigures: `cost_per_step`, `throughput`, `speedup`, `phases_flip`, `phases_ppm`, `accuracy_field_loop`, \
+         `accuracy_alfven_oblique` (PNG, SVG and the CSV of each). Tables: `cases.csv` (every case with its wall and CPU time, \
+         load average at start and end, threads and commit), `phases.csv`, `targets.csv`.\n"
+            .into(),
+    ]
+    .concat();
+    Section {
+        markdown,
+        claims: claims(f),
+        tables: vec![("cases".into(), cases_csv(f)), ("phases".into(), phases_csv(f)), ("targets".into(), targets_table(&f.targets))],
+    }
+}
+
+fn intro(f: &Findings) -> String {
+    let m = &f.machine;
+    let busy = if m.busy_cases.is_empty() {
+        format!("every case started and ended with the 1-minute load average at or below {QUIET_LOAD}")
+    } else {
+        format!(
+            "{} of {} cases saw a load average above {QUIET_LOAD} at their start or end ({}): their times are upper bounds",
+            m.busy_cases.len(),
+            f.rows.len(),
+            m.busy_cases.join(", ")
+        )
+    };
+    format!(
+        "Each case ran alone (one after the other) on its own pool of 1 or 2 threads on this machine (2 cores), release build, \
+         with the phase clock of `Simulation` on (it reads the monotonic clock once between consecutive phases and changes no \
+         bit of the run). A fixed-step case takes one untimed warm-up step and then times each step; a run to its end times \
+         the start (`Simulation::new`: seeding, FLIP's exact moments, the first particles -> grid) and every step. Every case \
+         records its wall time, its process CPU time (all threads, user + system, from getrusage), the load average at its \
+         start and end, its thread count and its commit (`cases.csv`). Commit{}: {}. **Load average over the cases: {} to {}**; {}. \
+         Times per step are means over the timed steps with their standard errors.\n\n",
+        if m.commits.len() == 1 { "" } else { "s" },
+        m.commits.join(", "),
+        fixed(m.load_min, 2),
+        fixed(m.load_max, 2),
+        busy
+    )
+}
+
+fn status(t: &Target) -> &'static str {
+    match t.met {
+        Some(true) => "MET",
+        Some(false) => "MISSED",
+        None => "not measured",
+    }
+}
+
+fn targets_table(targets: &[Target]) -> Table {
+    targets.iter().fold(Table::new(["what", "target", "before (issue 12)", "reference", "measured", "status"]), |t, x| {
+        t.row([x.what.as_str(), &x.target, &x.before, &x.reference, &x.measured, status(x)])
+    })
+}
+
+fn ms(x: f64) -> String {
+    fixed(1e3 * x, if x < 0.01 { 3 } else { 1 })
+}
+
+/// The Athena++ figures of the issue and the bandwidth bound beside this code's numbers.
+fn reference_table(f: &Findings) -> Table {
+    let mut t = Table::new(["quantity", "reference (issue 12, this machine kind)", "this code, FLIP", "this code, PPM"]);
+    let looped = |m: Method, n: usize| {
+        f.row(Family::FieldLoop, m, n, 2).map_or("not in this plan".into(), |r| {
+            format!(
+                "{} s wall, {} s CPU, kept {} (t = 1.9, 2 threads)",
+                fixed(r.total_wall_s, 2),
+                fixed(r.total_cpu_s, 2),
+                r.accuracy.map_or("n/a".into(), |a| fixed(a, 3))
+            )
+        })
+    };
+    for a in r::ATHENA_LOOP {
+        let reference = format!("Athena++ {}: {} s on one core, kept {} (t = 2)", a.reconstruction, a.wall_s, a.kept);
+        t = t.row([format!("field loop {} x {}", a.nx, a.ny), reference, looped(Method::Flip, a.nx), looped(Method::Ppm, a.nx)]);
+    }
+    let per_thread = |m: Method, n: usize| {
+        f.row(Family::Scaling, m, n, 1)
+            .map_or("not in this plan".into(), |r| format!("{} M/s on 1 thread ({n}^2)", fixed(r.throughput.value / 1e6, 2)))
+    };
+    let n = if f.quick { 32 } else { 256 };
+    t = t.row([
+        "zone-cycles (cell-steps) per second, one core".to_string(),
+        format!("Athena++ PLM {} M/s, PPM {} M/s", r::ATHENA_ZONE_CYCLES_PLM / 1e6, r::ATHENA_ZONE_CYCLES_PPM / 1e6),
+        f.row(Family::Scaling, Method::Flip, n, 1)
+            .map_or("n/a".into(), |r| format!("{} M cell-steps/s on 1 thread ({n}^2)", fixed(r.cells as f64 / r.step_s.value / 1e6, 3))),
+        per_thread(Method::Ppm, n),
+    ]);
+    t.row([
+        "particle-steps per second, one core".to_string(),
+        format!(
+            "bandwidth bound ~{} M/s; {}-{} M/s with the quadratic weights",
+            r::BANDWIDTH_BOUND_PER_CORE / 1e6,
+            r::QUADRATIC_BOUND_PER_CORE.0 / 1e6,
+            r::QUADRATIC_BOUND_PER_CORE.1 / 1e6
+        ),
+        per_thread(Method::Flip, n),
+        "-".into(),
+    ])
+}
+
+/// The phase tables shown: for each method at 256^2 and 1024^2 (the largest sizes of a quick plan).
+fn shown_tables(f: &Findings) -> Vec<&PhaseTable> {
+    let mut v = Vec::new();
+    for m in [Method::Flip, Method::Ppm] {
+        let mut sizes: Vec<usize> = f.phase_tables.iter().filter(|p| p.method == m && p.threads == 2).map(|p| p.n).collect();
+        sizes.sort_unstable();
+        let pick: Vec<usize> = if sizes.contains(&256) {
+            sizes.iter().copied().filter(|n| *n == 256 || *n == 1024).collect()
+        } else {
+            sizes.iter().rev().take(1).copied().collect()
+        };
+        v.extend(pick.iter().filter_map(|&n| f.phase_tables.iter().find(|p| p.method == m && p.threads == 2 && p.n == n)));
+    }
+    v
+}
+
+fn phase_text(f: &Findings) -> String {
+    let shown = shown_tables(f);
+    let header = std::iter::once("phase".to_string())
+        .chain(shown.iter().map(|p| format!("{} {}^2, 2 threads: ms a step (share)", p.method.key().to_uppercase(), p.n)));
+    let mut t = Table::new(header);
+    for (k, (key, label)) in PHASE_ROWS.iter().enumerate() {
+        let cells = shown.iter().map(|p| {
+            let (s, share) = if k == 9 {
+                (p.outside_s, p.outside_s / p.step_s)
+            } else {
+                p.phases.iter().find(|x| x.key == *key).map_or((0.0, 0.0), |x| (x.per_step_s, x.share))
+            };
+            if s > 0.0 {
+                format!("{} ({}%)", ms(s), fixed(100.0 * share, 1))
+            } else {
+                "-".into()
+            }
+        });
+        t = t.row(std::iter::once(label.to_string()).chain(cells));
+    }
+    t = t.row(std::iter::once("whole step".to_string()).chain(shown.iter().map(|p| ms(p.step_s))));
+    let top: Vec<String> = shown
+        .iter()
+        .map(|p| {
+            let big = p
+                .phases
+                .iter()
+                .max_by(|a, b| a.share.total_cmp(&b.share))
+                .map_or("n/a".into(), |x| format!("{} ({}%)", x.key, fixed(100.0 * x.share, 0)));
+            format!("{} {}^2: {big}", p.method.key().to_uppercase(), p.n)
+        })
+        .collect();
+    format!(
+        "Wall time of each phase per step over the timed steps (the uniform flow of the step benchmark, 9 particles per cell for \
+         FLIP). The sort is timed inside FLIP's convection and taken out of it; PPM has no sort, and its 'move + locate' row is \
+         its remap. Largest phase: {}. Every scaling case is in `phases.csv`.\n\n{}",
+        top.join("; "),
+        t.markdown()
+    )
+}
+
+fn scaling_text(f: &Findings) -> String {
+    let fits: Vec<String> = f
+        .exponents
+        .iter()
+        .map(|e| {
+            let fit = e.fit.map_or("n/a".into(), |l| format!("{} ± {}", fixed(l.slope, 3), fixed(l.slope_se, 3)));
+            format!("{} on {} thread{}: {fit}", e.method.key().to_uppercase(), e.threads, if e.threads == 1 { "" } else { "s" })
+        })
+        .collect();
+    let starts: Vec<String> = f
+        .ladder(Family::Scaling, Method::Flip, 2)
+        .iter()
+        .map(|r| format!("{}^2 {} s ({} particles)", r.n, fixed(r.start_wall_s, 2), r.particles))
+        .collect();
+    format!(
+        "Cost exponent p of the time per step ~ cells^p (least squares of ln t on ln cells, with its standard error): {}. \
+         The start of FLIP's scaling cases (seeding, exact moments by LeastNorm, the first gather), 2 threads: {}. The speed-up \
+         is the time per step on 1 thread over that on 2; 'bits' says whether the two runs' history and final grid are \
+         identical bit for bit.\n\n",
+        fits.join("; "),
+        starts.join(", ")
+    )
+}
+
+fn scaling_table(f: &Findings) -> Table {
+    let header = [
+        "method",
+        "cells",
+        "particles",
+        "threads",
+        "steps timed",
+        "ms a step",
+        "M steps x (particles or cells) / s",
+        "CPU / wall",
+        "speed-up (1 / 2 threads)",
+        "bits 1t = 2t",
+        "load start / end",
+    ];
+    let mut t = Table::new(header);
+    for m in [Method::Flip, Method::Ppm] {
+        for tr in [1, 2] {
+            for r in f.ladder(Family::Scaling, m, tr) {
+                let s = f.speedup(Family::Scaling, m, r.n).filter(|_| tr == 2);
+                t = t.row([
+                    m.key().to_uppercase(),
+                    format!("{}^2", r.n),
+                    r.particles.to_string(),
+                    tr.to_string(),
+                    r.steps.to_string(),
+                    format!("{} ± {}", ms(r.step_s.value), ms(r.step_s.se)),
+                    format!("{} ± {}", fixed(r.throughput.value / 1e6, 2), fixed(r.throughput.se / 1e6, 2)),
+                    fixed(r.cpu_over_wall, 2),
+                    s.map_or("".into(), |s| format!("{} ± {}", fixed(s.speedup.value, 2), fixed(s.speedup.se, 2))),
+                    s.map_or("".into(), |s| if s.bits_equal { "yes".into() } else { "NO".into() }),
+                    format!("{} / {}", fixed(r.load_start, 2), fixed(r.load_end, 2)),
+                ]);
+            }
+        }
+    }
+    t
+}
+
+fn eddy_table(f: &Findings) -> Table {
+    let mut t =
+        Table::new(["frame", "threads", "FLIP ms a step", "PPM ms a step", "FLIP / PPM", "target", "the paper", "before (issue 12)"]);
+    for e in &f.eddy {
+        let (frame, before) =
+            if e.family == Family::Eddy { ("stationary", r::BEFORE_EDDY_RATIO[0]) } else { ("moving", r::BEFORE_EDDY_RATIO[1]) };
+        let step = |m| {
+            f.rows
+                .iter()
+                .find(|x| x.family == e.family && x.method == m && x.threads == e.threads)
+                .map_or("n/a".into(), |x| format!("{} ± {}", ms(x.step_s.value), ms(x.step_s.se)))
+        };
+        t = t.row([
+            frame.to_string(),
+            e.threads.to_string(),
+            step(Method::Flip),
+            step(Method::Ppm),
+            format!("{} ± {}", fixed(e.ratio.value, 3), fixed(e.ratio.se, 3)),
+            format!("<= {}", r::TARGET_EDDY_RATIO),
+            r::PAPER_EDDY_RATIO.to_string(),
+            before.to_string(),
+        ]);
+    }
+    t
+}
+
+fn accuracy_text() -> String {
+    "The field loop (Gardiner & Stone) to t = 1.9, its error 1 - E_mag(1.9) / (the analytic loop energy a^2 pi R^2 / 2), and the \
+     oblique Alfven wave for one period (work-precision's rungs: the same Courant number on every mesh), its error norm \
+     `wave_error_rms`; 2 threads, the wall time of the whole run (start and steps). The time to reach an error level is \
+     interpolated in log error - log time between the rungs that bracket it (work-precision's rule); the Athena++ levels are \
+     its energies kept at t = 2 (one core), the wave's levels the errors of this code's PPM rungs.\n\n"
+        .into()
+}
+
+fn ladder_table(f: &Findings) -> Table {
+    let mut t = Table::new(["problem", "method", "mesh", "steps", "start (s)", "wall (s)", "CPU (s)", "error", "load start / end"]);
+    for family in [Family::FieldLoop, Family::AlfvenOblique] {
+        for m in [Method::Flip, Method::Ppm] {
+            for r in f.ladder(family, m, 2) {
+                t = t.row([
+                    family.key().to_string(),
+                    m.key().to_uppercase(),
+                    format!("{} x {}", r.n, r.n / 2),
+                    r.steps.to_string(),
+                    fixed(r.start_wall_s, 3),
+                    fixed(r.total_wall_s, 3),
+                    fixed(r.total_cpu_s, 3),
+                    error_of(r).map_or("n/a".into(), |e| sci(e, 3)),
+                    format!("{} / {}", fixed(r.load_start, 2), fixed(r.load_end, 2)),
+                ]);
+            }
+        }
+    }
+    t
+}
+
+fn reach_table(f: &Findings) -> Table {
+    let mut t = Table::new(["problem", "error level", "level from", "method", "wall to reach it (s)", "CPU to reach it (s)"]);
+    for x in &f.reach {
+        let time = |v: Option<f64>| {
+            v.map_or("not reached on the ladder".into(), |s| format!("{}{}", if x.at_coarsest { "<= " } else { "" }, fixed(s, 2)))
+        };
+        t = t.row([
+            x.family.key().to_string(),
+            sci(x.level, 3),
+            x.source.clone(),
+            x.method.key().to_uppercase(),
+            time(x.wall_s),
+            time(x.cpu_s),
+        ]);
+    }
+    t
+}
+
+fn claims(f: &Findings) -> Vec<Claim> {
+    let e = |family| f.eddy.iter().find(|e| e.family == family && e.threads == 2);
+    let (Some(st), Some(mv)) = (e(Family::Eddy), e(Family::EddyMoving)) else { return Vec::new() };
+    let cheaper = st.ratio.value < r::PAPER_EDDY_RATIO && mv.ratio.value < r::PAPER_EDDY_RATIO;
+    vec![Claim {
+        statement: "FLIP's cost per step over PPM's (\"PLUTO\") on the 50 x 50 eddy".into(),
+        paper: r::PAPER_EDDY_RATIO.to_string(),
+        flip: format!(
+            "stationary {} ± {}, moving {} ± {} (2 threads)",
+            fixed(st.ratio.value, 3),
+            fixed(st.ratio.se, 3),
+            fixed(mv.ratio.value, 3),
+            fixed(mv.ratio.se, 3)
+        ),
+        ppm: "1 (the unit)".into(),
+        agree: if cheaper { Agreement::No } else { Agreement::Yes },
+        note: if cheaper {
+            "FLIP costs less over PPM here than in the paper's code".into()
+        } else {
+            "FLIP costs at least as much over PPM as in the paper".into()
+        },
+    }]
+}
+
+fn cases_csv(f: &Findings) -> Table {
+    let header = [
+        "id",
+        "family",
+        "method",
+        "n",
+        "cells",
+        "particles",
+        "threads",
+        "steps",
+        "step_s",
+        "step_s_se",
+        "start_wall_s",
+        "start_cpu_s",
+        "total_wall_s",
+        "total_cpu_s",
+        "cpu_over_wall",
+        "phases_over_wall",
+        "load_start",
+        "load_end",
+        "commit",
+        "fingerprint",
+        "accuracy",
+    ];
+    f.rows.iter().fold(Table::new(header), |t, r: &Row| {
+        t.row([
+            r.id.clone(),
+            r.family.key().into(),
+            r.method.key().into(),
+            r.n.to_string(),
+            r.cells.to_string(),
+            r.particles.to_string(),
+            r.threads.to_string(),
+            r.steps.to_string(),
+            format!("{:e}", r.step_s.value),
+            format!("{:e}", r.step_s.se),
+            format!("{:e}", r.start_wall_s),
+            format!("{:e}", r.start_cpu_s),
+            format!("{:e}", r.total_wall_s),
+            format!("{:e}", r.total_cpu_s),
+            format!("{:e}", r.cpu_over_wall),
+            format!("{:e}", r.phases_over_wall),
+            format!("{}", r.load_start),
+            format!("{}", r.load_end),
+            r.commit.clone(),
+            r.fingerprint.clone(),
+            r.accuracy.map_or("".into(), |a| format!("{a:e}")),
+        ])
+    })
+}
+
+fn phases_csv(f: &Findings) -> Table {
+    let mut t = Table::new(["method", "n", "threads", "phase", "wall_s_per_step", "share_of_step"]);
+    for p in &f.phase_tables {
+        for x in &p.phases {
+            t = t.row([
+                p.method.key().to_string(),
+                p.n.to_string(),
+                p.threads.to_string(),
+                x.key.clone(),
+                format!("{:e}", x.per_step_s),
+                format!("{:e}", x.share),
+            ]);
+        }
+        t = t.row([
+            p.method.key().to_string(),
+            p.n.to_string(),
+            p.threads.to_string(),
+            "outside".into(),
+            format!("{:e}", p.outside_s),
+            format!("{:e}", p.outside_s / p.step_s),
+        ]);
+    }
+    t
+}
