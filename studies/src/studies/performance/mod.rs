@@ -30,50 +30,16 @@ pub use analysis::{analyse, exponent_fit, Est, Findings, Row, Target};
 pub use plan::{Case, Family, Method};
 pub use run::{check, CaseResult, PhaseTime};
 
-use crate::study::{Done, Figure, Options, Section, Study, StudyError, Timing};
+use crate::study::Timing;
 
 /// The performance study.
 pub struct Performance;
 
-impl Study for Performance {
-    type Case = Case;
-    type Result = CaseResult;
-    type Findings = Findings;
-
-    fn name(&self) -> &'static str {
-        "performance"
-    }
-
-    fn title(&self) -> &'static str {
-        "Performance: the phases of a step, cost against cells and threads, time to accuracy (issue 12)"
-    }
-
-    fn paper(&self) -> bool {
-        false
-    }
-
-    fn plan(&self, options: &Options) -> Vec<Case> {
-        plan::plan(options)
-    }
-
-    /// One case at a time, once: each case times its own steps.
-    fn timing(&self) -> Timing {
-        Timing::Alone { repeat_until_s: 0.0, max_repeats: 1 }
-    }
-
-    fn run(&self, case: &Case, _progress: bool) -> Result<CaseResult, StudyError> {
-        run::run(case)
-    }
-
-    fn analyse(&self, done: &[Done<Case, CaseResult>]) -> Findings {
-        analysis::analyse(done)
-    }
-
-    fn figures(&self, findings: &Findings) -> Vec<Figure> {
-        figures::figures(findings)
-    }
-
-    fn report(&self, findings: &Findings) -> Section {
-        report::report(findings)
-    }
-}
+crate::five_part_study!(
+    Performance,
+    name: "performance",
+    title: "Performance: the phases of a step, cost against cells and threads, time to accuracy (issue 12)",
+    paper: false,
+    // One case at a time, once: each case times its own steps.
+    timing: Timing::Alone { repeat_until_s: 0.0, max_repeats: 1 },
+);

@@ -113,7 +113,13 @@ impl Case {
             Family::AlfvenOblique => {
                 // Work-precision's rung n (dt_max scaled with the cell), so both studies time one set-up.
                 let method = if self.method == Method::Flip { work_precision::Method::Flip } else { work_precision::Method::Ppm };
-                let rung = work_precision::Case { problem: work_precision::Problem::AlfvenOblique, method, n: self.n, quick: false };
+                let rung = work_precision::Case {
+                    problem: work_precision::Problem::AlfvenOblique,
+                    method,
+                    n: self.n,
+                    quick: false,
+                    time_step: None,
+                };
                 let mut s = rung.spec();
                 s.label = label;
                 return s;

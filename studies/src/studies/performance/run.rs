@@ -106,7 +106,7 @@ impl Case {
 }
 
 /// Run a case on a pool of its threads.
-pub fn run(case: &Case) -> Result<CaseResult, StudyError> {
+pub fn run(case: &Case, _progress: bool) -> Result<CaseResult, StudyError> {
     check(case)?;
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(case.threads)
