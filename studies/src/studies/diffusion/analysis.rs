@@ -221,6 +221,7 @@ pub struct Rung {
     pub rm: f64,
     pub eta: f64,
     pub gamma: f64,
+    pub gamma_se: f64,
     /// gamma - gamma(eta = 0).
     pub gamma_added: f64,
 }
@@ -677,7 +678,13 @@ fn ladder_fits(w: &Waves, sizes: &Sizes) -> Vec<LadderFit> {
                     .iter()
                     .filter_map(|&rm| {
                         let eta = LADDER_U / rm;
-                        w.find(m, n, LADDER_U, dt, eta).map(|f| Rung { rm, eta, gamma: f.gamma, gamma_added: f.gamma - base.gamma })
+                        w.find(m, n, LADDER_U, dt, eta).map(|f| Rung {
+                            rm,
+                            eta,
+                            gamma: f.gamma,
+                            gamma_se: f.gamma_se,
+                            gamma_added: f.gamma - base.gamma,
+                        })
                     })
                     .collect();
                 let xy: Vec<(f64, f64)> = rungs.iter().map(|r| (0.5 * r.eta * K * K, r.gamma_added)).collect();

@@ -137,12 +137,20 @@ fn resistive_ladder(f: &Findings) -> Figure {
     let n = *f.plan.ladder_meshes.last().expect("ladder meshes");
     let mut series = Columns::new();
     for l in f.wave.ladder.iter().filter(|l| l.n == n) {
-        let total: Vec<(f64, f64)> = l.rungs.iter().map(|r| (LADDER_U / r.eta, r.gamma_added + l.gamma_eta0)).collect();
+        // The total damping of each rung (gamma_added + gamma(0) = gamma), with its fit's error.
+        let total = Measured::new(l.rungs.iter().map(|r| (LADDER_U / r.eta, r.gamma, r.gamma_se)));
         let first = l.c_index == 0;
         let column = format!("{}_c{:.2}", l.method.key(), l.c);
+        let label = format!("{} C = {:.2}", l.method.name(), l.c);
+        if !total.upper_bounds.is_empty() {
+            let head = if first { Marker::UpperBound } else { Marker::OpenUpperBound };
+            let bounds = Series::upper_bounds(format!("{label}: upper bound (< 2 se)"), total.upper_bounds.clone());
+            series.push((format!("{column}_upper_bound"), bounds.marker(head).color(l.method.color())));
+        }
         series.push((
             column.clone(),
-            Series::new(format!("{} C = {:.2}", l.method.name(), l.c), total)
+            Series::new(label, total.points)
+                .errors(total.errors)
                 .dash(if first { Dash::Solid } else { Dash::None })
                 .color(l.method.color()),
         ));
