@@ -43,6 +43,10 @@ enum Command {
     Reproduce {
         #[arg(long)]
         quick: bool,
+        /// Rebuild every paper study's report and reports/paper/REPORT.md from the stored
+        /// cases, without running (a missing case: exit 2).
+        #[arg(long)]
+        report_only: bool,
     },
 }
 
@@ -107,15 +111,12 @@ pub fn main(args: Vec<OsString>) -> i32 {
             BAD_INPUT
         }
         Command::Study(args) => study_command(&args),
-        Command::Reproduce { quick } => match crate::reproduce::reproduce(quick, true) {
+        Command::Reproduce { quick, report_only } => match crate::reproduce::reproduce(quick, report_only, true) {
             Ok(path) => {
                 println!("{}", path.display());
                 0
             }
-            Err(e) => {
-                eprintln!("error: {e}");
-                1
-            }
+            Err(e) => study_error(&e),
         },
     }
 }
