@@ -128,8 +128,9 @@ impl Case {
             Family::FieldLoop => {
                 CaseSpec::new(label, "field_loop.toml", &[format!("scene.t_end={LOOP_T:?}").as_str(), "output.snapshots=[]"])
             }
-            Family::Eddy => CaseSpec::new(label, "eddy.toml", &["output.snapshots=[]"]),
-            Family::EddyMoving => CaseSpec::new(label, "eddy_moving.toml", &["output.snapshots=[]"]),
+            // A fixed number of steps, past the scene's one revolution if need be.
+            Family::Eddy => CaseSpec::new(label, "eddy.toml", &["output.snapshots=[]", "scene.t_end=1e3"]),
+            Family::EddyMoving => CaseSpec::new(label, "eddy_moving.toml", &["output.snapshots=[]", "scene.t_end=1e3"]),
         };
         mesh.into_iter().chain([kind]).fold(spec, |s, set| s.with(set))
     }
@@ -140,9 +141,9 @@ impl Case {
 fn scaling_steps(n: usize) -> usize {
     match n {
         0..=32 => 4,
-        33..=64 => 40,
-        65..=128 => 20,
-        129..=256 => 8,
+        33..=64 => 100,
+        65..=128 => 40,
+        129..=256 => 10,
         257..=512 => 4,
         _ => 2,
     }
@@ -162,7 +163,7 @@ pub fn plan(options: &Options) -> Vec<Case> {
             }
         }
     }
-    let eddy_steps = if quick { 3 } else { 100 };
+    let eddy_steps = if quick { 3 } else { 200 };
     for family in [Family::Eddy, Family::EddyMoving] {
         for &method in &methods {
             for threads in [1, 2] {

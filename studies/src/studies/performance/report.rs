@@ -19,7 +19,7 @@ pub fn report(f: &Findings) -> Section {
         "\n## Cost against cells, speed-up, throughput\n\n".into(),
         scaling_text(f),
         scaling_table(f).markdown(),
-        "\n## FLIP over PPM on the 50 x 50 eddy\n\n".into(),
+        "\n## FLIP over PPM on the eddy (50 x 50; 16 x 16 in the quick plan)\n\n".into(),
         eddy_table(f).markdown(),
         "\n## Time to accuracy\n\n".into(),
         accuracy_text(),
@@ -58,7 +58,9 @@ fn intro(f: &Findings) -> String {
          the start (`Simulation::new`: seeding, FLIP's exact moments, the first particles -> grid) and every step. Every case \
          records its wall time, its process CPU time (all threads, user + system, from getrusage), the load average at its \
          start and end, its thread count and its commit (`cases.csv`). Commit{}: {}. **Load average over the cases: {} to {}**; {}. \
-         Times per step are means over the timed steps with their standard errors.\n\n",
+         Times per step are means over the timed steps with their standard errors. (The framework's cost table at the end \
+         lists the thread pool of the process that ran the cases; each case ran on its own pool, whose size is in the tables \
+         here.)\n\n",
         if m.commits.len() == 1 { "" } else { "s" },
         m.commits.join(", "),
         fixed(m.load_min, 2),
