@@ -7,7 +7,8 @@ use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
 use faer::linalg::cholesky::llt::factor::LltRegularization;
 use faer::matrix_free::conjugate_gradient::{conjugate_gradient_scratch, CgError, CgParams};
 use faer::matrix_free::{InitialGuessStatus, LinOp, Precond};
-use faer::sparse::linalg::cholesky::{factorize_symbolic_cholesky, LltRef, SymbolicCholesky};
+use faer::sparse::linalg::cholesky::{factorize_symbolic_cholesky, CholeskySymbolicParams, LltRef, SymbolicCholesky};
+use faer::sparse::linalg::SupernodalThreshold;
 use faer::sparse::{Pair, SparseColMatRef, SymbolicSparseColMat};
 use faer::{Conj, MatMut, MatRef, Par, Side};
 use std::sync::Mutex;
@@ -82,8 +83,15 @@ pub struct SparseCholesky {
 
 impl SparseCholesky {
     pub fn new(pattern: Pattern) -> SparseCholesky {
-        let symbolic = factorize_symbolic_cholesky(pattern.symbolic.as_ref(), Side::Lower, Default::default(), Default::default())
-            .expect("symbolic Cholesky");
+        // faer's supernodal factorisation at every size: its heuristic picks the simplicial one
+        // below ~100^2 cells, where the supernodal one is faster (pressure system at 64 x 32,
+        // callgrind: 21.4 M -> 9.5 M instructions per numeric factorisation; at 64^2 on a busy
+        // machine 12 ms -> 2.4 ms per assembly + factorisation + solve). From 128^2 up faer
+        // already chooses it.
+        let params =
+            CholeskySymbolicParams { supernodal_flop_ratio_threshold: SupernodalThreshold::FORCE_SUPERNODAL, ..Default::default() };
+        let symbolic =
+            factorize_symbolic_cholesky(pattern.symbolic.as_ref(), Side::Lower, Default::default(), params).expect("symbolic Cholesky");
         let factor = vec![0.0; symbolic.len_val()];
         let factor_stack = MemBuffer::new(symbolic.factorize_numeric_llt_scratch::<f64>(Par::Seq, Default::default()));
         let solve_stack = MemBuffer::new(symbolic.solve_in_place_scratch::<f64>(1, Par::Seq));
