@@ -69,7 +69,7 @@ const CHUNK: usize = 2048;
 
 /// `K` compensated sums over `0..n` of the terms `terms(i, &mut out)` adds to `out`, in
 /// parallel chunks combined in order.
-fn ordered_sums<const K: usize>(n: usize, terms: impl Fn(usize, &mut [Sum; K]) + Sync) -> [f64; K] {
+pub fn ordered_sums<const K: usize>(n: usize, terms: impl Fn(usize, &mut [Sum; K]) + Sync) -> [f64; K] {
     let partials: Vec<[Sum; K]> = (0..n.div_ceil(CHUNK))
         .into_par_iter()
         .map(|k| {

@@ -29,7 +29,7 @@ use crate::transfer::{
 };
 use flipmhd::backend::{Backend, BackendArrays, Ctx, Method, Moved, ParticleArrays};
 use flipmhd::checkpoint::{decode, encode};
-use flipmhd::diagnostics::{Sum, Totals};
+use flipmhd::diagnostics::{ordered_sums, Sum, Totals};
 use flipmhd::error::{InputError, Place, Trouble};
 use flipmhd::mesh::Mesh;
 use flipmhd::quadrature::integrate_initial;
@@ -516,38 +516,33 @@ impl Backend for Flip {
         Ok(())
     }
 
+    /// Particle totals and the grid's magnetic energy, as ordered parallel compensated sums
+    /// (fixed chunks combined in order: the bits do not depend on the number of threads).
     fn totals(&self, ctx: &Ctx, grid: &GridState) -> Totals {
         let p = &self.particles;
-        let mut t = Totals::default();
         let g = ctx.physics.gravity;
-        let (mut mass, mut e_kin, mut e_int, mut e_pot) = (Sum::default(), Sum::default(), Sum::default(), Sum::default());
-        for k in 0..p.len() {
+        let [mass, px, py, pz, e_kin, e_int, fx, fy, fz, e_pot] = ordered_sums(p.len(), |k, s: &mut [Sum; 10]| {
             let m = p.mass[k];
-            mass.add(m);
             let u = [p.ux[k], p.uy[k], p.uz[k]];
+            s[0].add(m);
             for d in 0..3 {
-                t.momentum[d] += m * u[d];
+                s[1 + d].add(m * u[d]);
             }
-            e_kin.add(0.5 * m * (u[0] * u[0] + u[1] * u[1] + u[2] * u[2]));
-            e_int.add(m * p.eint[k]);
-            t.flux[0] += p.mux[k];
-            t.flux[1] += p.muy[k];
-            t.flux[2] += p.muz[k];
+            s[4].add(0.5 * m * (u[0] * u[0] + u[1] * u[1] + u[2] * u[2]));
+            s[5].add(m * p.eint[k]);
+            s[6].add(p.mux[k]);
+            s[7].add(p.muy[k]);
+            s[8].add(p.muz[k]);
             if let Some(g) = g {
-                e_pot.add(-m * (g[0] * p.x[k] + g[1] * p.y[k]));
+                s[9].add(-m * (g[0] * p.x[k] + g[1] * p.y[k]));
             }
-        }
-        t.mass = mass.value();
-        t.e_kin = e_kin.value();
-        t.e_int = e_int.value();
-        t.e_pot = e_pot.value();
-        t.e_mag = (0..grid.cmass.len())
-            .map(|c| {
-                let b = grid.b.get(c);
-                0.5 * (b[0] * b[0] + b[1] * b[1] + b[2] * b[2]) * ctx.geom.volume[c]
-            })
-            .sum();
-        t
+        });
+        let volume = &ctx.geom.volume;
+        let [e_mag] = ordered_sums(grid.cmass.len(), |c, s: &mut [Sum; 1]| {
+            let b = grid.b.get(c);
+            s[0].add(0.5 * (b[0] * b[0] + b[1] * b[1] + b[2] * b[2]) * volume[c]);
+        });
+        Totals { mass, momentum: [px, py, pz], e_kin, e_int, e_mag, e_pot, flux: [fx, fy, fz] }
     }
 
     fn counters(&self) -> Vec<(&'static str, f64)> {
