@@ -809,14 +809,17 @@ fn rt_grid_rm_csv(f: &Findings) -> Table {
         "nx",
         "C_alfven",
         "lumped_gamma_eta0",
+        "lumped_gamma_eta0_se",
         "eta_double",
         "rm_double",
         "grid_rm_double",
         "exact_gamma_eta0",
+        "exact_gamma_eta0_se",
         "eta_equivalent_exact",
         "rm_equivalent_exact",
         "grid_rm_equivalent_exact",
         "ppm_gamma_eta0",
+        "ppm_gamma_eta0_se",
         "ppm_eta_double",
         "ppm_grid_rm_double",
         "exact_eta_double",
@@ -828,14 +831,17 @@ fn rt_grid_rm_csv(f: &Findings) -> Table {
             j.nx as f64,
             j.c,
             j.lumped_gamma_eta0,
+            j.lumped_gamma_eta0_se,
             j.eta_double,
             j.rm_double,
             j.grid_rm_double,
             j.exact_gamma_eta0,
+            j.exact_gamma_eta0_se,
             j.eta_equivalent_exact,
             j.rm_equivalent_exact,
             j.grid_rm_equivalent_exact,
             j.ppm_gamma_eta0,
+            j.ppm_gamma_eta0_se,
             j.ppm_eta_double,
             j.ppm_grid_rm_double,
             j.exact_eta_double,
@@ -846,12 +852,13 @@ fn rt_grid_rm_csv(f: &Findings) -> Table {
 }
 
 fn rt_growth_csv(f: &Findings) -> Table {
-    let header = ["method_0lumped_1series_2exact_3ppm", "field_kA2_over_kg", "C_alfven", "C_alfven_actual", "gamma", "time_per_step_s"];
+    let header =
+        ["method_0lumped_1series_2exact_3ppm", "field_kA2_over_kg", "C_alfven", "C_alfven_actual", "gamma", "gamma_se", "time_per_step_s"];
     let mut t = Table::new(header);
     for field in [ROW3, ROW4] {
         for m in METHODS {
             for (c_actual, gamma, r) in growth_points(f, m, field) {
-                t = t.numbers(&[m.code(), field, r.rt.c, c_actual, gamma, r.time_per_step]);
+                t = t.numbers(&[m.code(), field, r.rt.c, c_actual, gamma, r.gamma_se, r.time_per_step]);
             }
         }
     }
