@@ -65,8 +65,8 @@ fn number_after(s: &str, start: usize) -> Option<(f64, usize)> {
     let skip = tail.len() - tail.trim_start().len();
     let tail = &tail[skip..];
     let len = tail.char_indices().take_while(|&(_, c)| c.is_ascii_digit() || ".eE+-%".contains(c)).last().map(|(i, c)| i + c.len_utf8())?;
-    // Trailing exponent letters or signs belong to the text after the number.
-    let token = tail[..len].trim_end_matches(['e', 'E', '+', '-']);
+    // Trailing exponent letters, signs or a full stop belong to the text after the number.
+    let token = tail[..len].trim_end_matches(['e', 'E', '+', '-', '.']);
     parse_number(token).map(|v| (v, start + skip + token.len()))
 }
 
@@ -268,13 +268,14 @@ fn text_quotes_below_twice_their_error_are_found_and_bounds_pass() {
     let report = "# R\n\
         | PPM | 6.0e-8 ± 1.2e-6 | < 3e-6 |\n\
         FLIP's eta_num is (2.58 ± 0.12)e-5 and PPM's (0.6 ± 1.2)e-7; slope -1.050 ± 0.025.\n\
-        A rate 0.015 (se 0.02), a fraction 12% ± 5%, another 0.683 (se 0.004); grid Rm > 1800.\n";
+        A rate 0.015 (se 0.02), a fraction 12% ± 5%, another 0.683 (se 0.004); grid Rm > 1800.\n\
+        An order in dt 0.742 ± 0.045. A slope 0.01 ± 0.03.\n";
     let v = violations("x/REPORT.md", report);
     let got: Vec<(f64, f64)> = v.iter().map(|v| (v.value, v.se)).collect();
-    assert_eq!(got.len(), 3, "{v:?}");
+    assert_eq!(got.len(), 4, "{v:?}");
     assert_eq!(got[0], (6.0e-8, 1.2e-6));
     assert!((got[1].0 - 0.6e-7).abs() < 1e-20 && (got[1].1 - 1.2e-7).abs() < 1e-20, "{got:?}");
-    assert_eq!(got[2], (0.015, 0.02));
+    assert_eq!((got[2], got[3]), ((0.015, 0.02), (0.01, 0.03)), "a full stop after the error is not part of it");
     assert!(v[0].field.starts_with("line 2") && v[0].to_string().starts_with("x/REPORT.md: line 2"), "{}", v[0]);
     // Measurements and bounds pass.
     assert!(violations("a.md", "0.2312 ± 6.5e-6, (1.357 ± 0.037)e-4, 1704 ± 142, -1.0 ± 0.4, < 0.04, > 950").is_empty());
