@@ -159,6 +159,9 @@ pub struct Ladders {
     /// mean over the last quarter.
     pub ppc_slope_history: Vec<SlopeAt>,
     pub ppc_slope_late: Option<Slope>,
+    /// The exponent against the cells per side of the frame difference of B at each rung's
+    /// first sample (about T/16, before the difference grows), FLIP and PPM.
+    pub mesh_slope_first: [Option<Slope>; 2],
     pub twins: Vec<TwinFinding>,
 }
 
@@ -385,6 +388,13 @@ fn slope_history(ppc: &[Rung]) -> Vec<SlopeAt> {
         .collect()
 }
 
+/// The exponent against the mesh of the frame difference of B at each rung's first sample.
+fn first_sample_mesh_slope(rungs: &[Rung]) -> Option<Slope> {
+    let pts: Vec<(f64, f64)> =
+        rungs.iter().filter_map(|r| r.fd_history.first().filter(|h| h[2] > 0.0).map(|h| ((r.n as f64).ln(), h[2].ln()))).collect();
+    (pts.len() >= 3).then(|| fit::line(&pts)).flatten().map(|l| Slope { value: l.slope, se: l.slope_se, points: l.n })
+}
+
 fn late_slope(ppc: &[Rung]) -> Option<Slope> {
     let pts: Vec<(f64, f64)> = ppc.iter().filter(|r| r.late_b.mean > 0.0).map(|r| ((r.ppc as f64).ln(), r.late_b.mean.ln())).collect();
     (pts.len() >= 3).then(|| fit::line(&pts)).flatten().map(|l| Slope { value: l.slope, se: l.slope_se, points: l.n })
@@ -413,6 +423,7 @@ fn ladders(done: &[Done<Case, CaseResult>], n: usize, t_end: f64) -> Ladders {
         t_end,
         ppc_slope_history: slope_history(&ppc),
         ppc_slope_late: late_slope(&ppc),
+        mesh_slope_first: [first_sample_mesh_slope(&mesh_flip), first_sample_mesh_slope(&mesh_ppm)],
         twins: twins(done),
         ppc_slope: [slope(&ppc, particles, 1), slope(&ppc, particles, 0)],
         mesh_slope_flip: [slope(&mesh_flip, cells, 1), slope(&mesh_flip, cells, 0)],

@@ -415,14 +415,13 @@ fn diagnosis(f: &Findings) -> String {
     let tw = |m: Method, kind: &str| {
         twin(l, m, kind).map_or("n/a".into(), |t| format!("{} (last quarter {})", e2(t.fd[1]), band_text(&t.late_b)))
     };
-    let h0 = r9.fd_history.first().map_or(f64::NAN, |h| h[2]);
     let rate = |g: &Option<Slope>| g.map_or("n/a (fewer than 3 samples below 0.1)".into(), |s| measured(s.value, s.se));
     let twin_rates: Vec<String> = l.twins.iter().map(|t| format!("{} {} twin {}", t.method.title(), t.kind, rate(&t.growth))).collect();
     let ppm_rate = l.ppm_same_mesh.as_ref().map_or("n/a".into(), |p| rate(&p.growth));
     let t_sat_max = l.ppc.iter().map(|r| r.t_saturated.unwrap_or(f64::INFINITY)).fold(0.0, f64::max);
     let all_saturated = t_sat_max <= 0.75 * l.t_end;
     let growth_text = format!(
-        "The difference grows exponentially before it saturates: FLIP 9 ppc's frame difference at {} per unit time (least squares of ln \
+        "The difference grows exponentially at first: FLIP 9 ppc's frame difference at {} per unit time (least squares of ln \
          of the samples below {SATURATED}), reaching {SATURATED} at t = {}; PPM's frame difference at {ppm_rate}; {}.",
         rate(&r9.growth),
         r9.t_saturated.map_or("(never)".into(), |t| format!("{t:.2}")),
@@ -430,13 +429,13 @@ fn diagnosis(f: &Findings) -> String {
     );
     let saturation = if all_saturated {
         format!(
-            "Every ppc rung has reached {SATURATED} by t = {t_sat_max:.2} (at most three quarters of the run): the value at t = {t} \
-             and the band over the last quarter are the saturated level, where the difference is set by the flow (where the \
-             secondary eddies and current sheets lie) and no longer by the seed.",
+            "Every ppc rung has reached {SATURATED} by t = {t_sat_max:.2} (at most three quarters of the run) and grows more \
+             slowly from there (the nonlinear phase): the value at t = {t} and the band over the last quarter measure how the flow \
+             (the secondary eddies and current sheets) has carried and rearranged the difference, no longer the size of its seed.",
             t = l.t_end
         )
     } else {
-        format!("Not every rung saturates before the last quarter (latest {SATURATED} crossing: {t_sat_max:.2}).")
+        format!("Not every rung reaches {SATURATED} before the last quarter (latest crossing: {t_sat_max:.2}).")
     };
     let seed = match first.and_then(|a| a.slope) {
         Some(s) if falls_early => {
@@ -450,12 +449,32 @@ fn diagnosis(f: &Findings) -> String {
                  whole revolution."
             )
         }
-        _ => format!(
-            "Even at the first sample (t = {t_first:.2}; FLIP 9 ppc {}) the difference does not fall with ppc (exponent {s_first}): \
-             the seed itself is not particle noise but the part of FLIP's error that ppc does not touch (the Lagrangean phase and \
-             the projection on a grid the eddy moves across, which differ between the frames at every particle count).",
-            e2(h0)
-        ),
+        _ => {
+            let firsts: Vec<String> =
+                l.ppc.iter().map(|r| format!("{}: {}", r.ppc, r.fd_history.first().map_or("n/a".into(), |h| e2(h[2])))).collect();
+            let mesh_firsts: Vec<String> = l
+                .mesh_flip
+                .iter()
+                .map(|r| r.fd_history.first().map_or("n/a".into(), |h| format!("{0} x {0} (t = {1:.2}): {2}", r.n, h[0], e2(h[2]))))
+                .collect();
+            let [mf, mp] = &l.mesh_slope_first;
+            let grid = if mf.is_some_and(|s| s.value + 2.0 * s.se < 0.0) {
+                "it falls with the mesh instead, as a discretisation error of the grid does"
+            } else {
+                "it does not fall with the mesh either"
+            };
+            format!(
+                "Even at the first sample (t = {t_first:.2}) the difference does not fall with ppc ({}; exponent {s_first}): the seed \
+                 is not particle noise but the part of FLIP's error that ppc does not touch, the grid's (the Lagrangean phase, the \
+                 projection and the particle-grid maps act on a grid the eddy crosses in the moving frame, so their truncation \
+                 errors differ between the frames at any particle count). At each mesh's first sample FLIP's difference is {} \
+                 (exponent against the cells per side {}; PPM's {}): {grid}.",
+                firsts.join(", "),
+                mesh_firsts.join(", "),
+                slope_text(mf),
+                slope_text(mp),
+            )
+        }
     };
     let twins_text = if ratio > 0.5 {
         format!(
@@ -465,9 +484,23 @@ fn diagnosis(f: &Findings) -> String {
         )
     } else {
         format!(
-            "The twins start from far smaller differences (the jitter twin reaches {ratio:.1e} of the frame difference by t = {t}) and \
-             grow at the same rate: the amplification is the eddy's, not the frame's; the frame motion only provides a larger seed.",
-            t = l.t_end
+            "The twins start from far smaller differences (the jitter twin ends at {ratio:.1e} of the frame difference at t = {t}), \
+             so how fast they grow tells whether the eddy amplifies any difference: {same}.",
+            t = l.t_end,
+            same = match (twin(l, Method::Flip, "jitter").and_then(|t| t.growth), r9.growth) {
+                (Some(a), Some(b)) if (a.value - b.value).abs() <= 0.3 * b.value.abs() => format!(
+                    "the jitter twin's difference grows at {} per unit time, within 30% of the frame difference's {}: the \
+                     amplification is the eddy's own, and the frame motion supplies the seed",
+                    measured(a.value, a.se),
+                    measured(b.value, b.se)
+                ),
+                (Some(a), Some(b)) => format!(
+                    "the jitter twin's difference grows at {} per unit time against the frame difference's {}",
+                    measured(a.value, a.se),
+                    measured(b.value, b.se)
+                ),
+                _ => "n/a".into(),
+            }
         )
     };
     let verdict = format!("{growth_text} {saturation} {seed} {twins_text}");
