@@ -130,7 +130,10 @@ fn grid_points_are_counted_against_the_reference_and_the_claim_follows() {
         let lad = &s["resolution"][frame];
         let (flip, ppm) = (lad["flip"].as_array().unwrap(), lad["ppm"].as_array().unwrap());
         assert_eq!(num(&flip[0], &["n"]), n, "FLIP's ladder starts on the paper's mesh");
+        // The count: the largest needed mesh over the quantities that count (reference
+        // converged, FLIP's distance beyond its uncertainty); none counting: no count.
         let mut needed: f64 = 0.0;
+        let mut counting = 0;
         for a in lad["accuracy"].as_array().unwrap() {
             let q = a["quantity"].as_str().unwrap();
             let r = refs.iter().find(|r| r["quantity"] == q).expect("a reference per quantity");
@@ -146,18 +149,18 @@ fn grid_points_are_counted_against_the_reference_and_the_claim_follows() {
                 Some(m) => {
                     let k = dp.iter().position(|&x| x <= d).expect("a rung as close as FLIP");
                     assert!(m <= ns[k] + 1e-9 && (k == 0 || m > ns[k - 1]), "{frame} {q}: {m} vs {ns:?} {dp:?} {d}");
-                    needed = needed.max(m);
                 }
-                None => {
-                    assert!(dp.iter().all(|&x| x > d), "{frame} {q}: PPM reaches FLIP's distance {d} on the ladder {dp:?}");
-                    needed = f64::INFINITY;
-                }
+                None => assert!(dp.iter().all(|&x| x > d), "{frame} {q}: PPM reaches FLIP's distance {d} on the ladder {dp:?}"),
             }
-            sound &= a["reference_converged"].as_bool().unwrap() && a["flip_distance_resolved"].as_bool().unwrap();
             assert_eq!(a["flip_distance_resolved"].as_bool().unwrap(), d > num(r, &["uncertainty"]));
+            if a["reference_converged"].as_bool().unwrap() && a["flip_distance_resolved"].as_bool().unwrap() {
+                counting += 1;
+                needed = needed.max(a["needed_mesh"].as_f64().unwrap_or(f64::INFINITY));
+            }
         }
+        sound &= counting > 0;
         let stored = lad["needed_grid_point_ratio"].as_f64().unwrap_or(f64::INFINITY);
-        let ratio = (needed / n).powi(2);
+        let ratio = if counting > 0 { (needed / n).powi(2) } else { f64::INFINITY };
         assert!((stored - ratio).abs() <= 1e-9 * ratio || stored == ratio, "{frame}: {stored} vs {ratio}");
         ratios.push(ratio);
     }

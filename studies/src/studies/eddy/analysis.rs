@@ -130,6 +130,17 @@ pub struct Accuracy {
     /// rung if PPM is already there); `None`: beyond the ladder.
     pub needed_mesh: Option<f64>,
     pub needed_grid_point_ratio: Option<f64>,
+    /// The needed mesh with the reference moved down and up by its uncertainty (`None`
+    /// inside: beyond the ladder).
+    pub needed_mesh_range: [Option<f64>; 2],
+}
+
+impl Accuracy {
+    /// Whether this quantity can count grid points: its reference converged and FLIP's
+    /// distance from it exceeds the reference's uncertainty.
+    pub fn counts(&self) -> bool {
+        self.reference_converged && self.flip_distance_resolved
+    }
 }
 
 fn accuracy(r: &Reference, flip: &RunNumbers, ppm: &[LadderRung], k: usize, base: f64) -> Accuracy {
@@ -137,7 +148,12 @@ fn accuracy(r: &Reference, flip: &RunNumbers, ppm: &[LadderRung], k: usize, base
     let ns: Vec<usize> = ppm.iter().map(|p| p.numbers.n).collect();
     let values: Vec<f64> = ppm.iter().map(|p| quantity(&p.numbers, k)).collect();
     let needed = yardstick::needed_mesh(&ns, &values, r.value, d);
+    let moved = |sign: f64| {
+        let v = r.value + sign * r.uncertainty;
+        yardstick::needed_mesh(&ns, &values, v, (quantity(flip, k) - v).abs())
+    };
     Accuracy {
+        needed_mesh_range: [moved(-1.0), moved(1.0)],
         quantity: QUANTITIES[k].0.to_string(),
         reference: r.value,
         reference_converged: r.converged,
@@ -158,10 +174,13 @@ pub struct Ladder {
     pub ppm: Vec<LadderRung>,
     /// Per accuracy quantity ([`ACCURACY`]).
     pub accuracy: Vec<Accuracy>,
-    /// The mesh PPM needs for FLIP's accuracy in every accuracy quantity (the largest of
-    /// them) and its grid points over the paper's mesh; `None`: beyond the ladder.
+    /// The mesh PPM needs for FLIP's accuracy in every accuracy quantity that counts
+    /// ([`Accuracy::counts`]; the largest of them) and its grid points over the paper's mesh;
+    /// `None`: beyond the ladder, or no quantity counts.
     pub needed_mesh: Option<f64>,
     pub needed_grid_point_ratio: Option<f64>,
+    /// The quantities that count.
+    pub needed_from: Vec<String>,
     /// The rungs' heating histories (figures only).
     #[serde(skip)]
     pub flip_stats: Vec<RunStats>,
@@ -174,8 +193,11 @@ impl Ladder {
         let (flip_rungs, ppm_rungs) = (rungs(flip), rungs(ppm));
         let base = flip[0].numbers.n as f64;
         let accuracy: Vec<Accuracy> = ACCURACY.iter().map(|&k| accuracy(&references[k], &flip[0].numbers, &ppm_rungs, k, base)).collect();
-        let needed = accuracy.iter().try_fold(0.0_f64, |m, a| a.needed_mesh.map(|n| m.max(n)));
+        let counting: Vec<&Accuracy> = accuracy.iter().filter(|a| a.counts()).collect();
+        let needed = if counting.is_empty() { None } else { counting.iter().try_fold(0.0_f64, |m, a| a.needed_mesh.map(|n| m.max(n))) };
+        let needed_from = counting.iter().map(|a| a.quantity.clone()).collect();
         Ladder {
+            needed_from,
             flip: flip_rungs,
             ppm: ppm_rungs,
             accuracy,

@@ -216,7 +216,11 @@ pub fn reference_text(r: &Reference) -> String {
 /// An estimate in a table cell: the extrapolated value and order, or the verdict.
 fn estimate_cell(e: &Estimate) -> String {
     let r = &e.richardson;
-    let coarser = r.order_coarser.map_or(String::new(), |p| format!("; one rung coarser {p:.2}"));
+    let coarser = match r.order_coarser {
+        Some(p) => format!("; one rung coarser {p:.2}"),
+        None if e.ns.len() >= 4 => "; one rung coarser not monotone and contracting".into(),
+        None => String::new(),
+    };
     if r.converged() {
         format!("{} (p = {:.2}{coarser})", sci(r.value), r.order.unwrap_or(f64::NAN))
     } else {
@@ -287,7 +291,7 @@ fn accuracy_table(f: &Findings) -> String {
         for a in &lad.accuracy {
             let k = QUANTITIES.iter().position(|q| q.0 == a.quantity).unwrap_or(0);
             md.push_str(&format!(
-                "| {} | {} | {}{} | {} ({}){} | {} | {} |\n",
+                "| {} | {} | {}{} | {} ({}){} | {} | {}{} |\n",
                 FRAMES[frame].0,
                 QUANTITIES[k].1,
                 sci(a.reference),
@@ -297,16 +301,36 @@ fn accuracy_table(f: &Findings) -> String {
                 if a.flip_distance_resolved { "" } else { ", within the reference's uncertainty" },
                 a.ppm_distance.iter().map(|d| sci(*d)).collect::<Vec<_>>().join(", "),
                 needed_text(a.needed_mesh, &ns, n),
+                match a.needed_mesh_range {
+                    _ if !a.counts() => "; does not count (not converged or within the reference's uncertainty)".to_string(),
+                    [lo, hi] => format!("; over the reference's uncertainty {} to {}", range_end(lo, n), range_end(hi, n)),
+                },
             ));
         }
     }
     let (ls, lm) = (&f.resolution.stationary, &f.resolution.moving);
     md.push_str(&format!(
-        "\nPPM needs for FLIP's {n} x {n} accuracy in both quantities: stationary {}, moving {}.\n\n",
+        "\nPPM needs for FLIP's {n} x {n} accuracy in the quantities whose reference converged ({}): stationary {}, moving {}.\n\n",
+        counted(ls),
         needed_text(ls.needed_mesh, &ls.meshes(Method::Ppm), n),
         needed_text(lm.needed_mesh, &lm.meshes(Method::Ppm), n),
     ));
     md
+}
+
+/// The names of the quantities a frame's count uses ("none" without one).
+pub fn counted(l: &Ladder) -> String {
+    let v: Vec<&str> = l.needed_from.iter().filter_map(|q| QUANTITIES.iter().find(|x| x.0 == q).map(|x| x.1)).collect();
+    if v.is_empty() {
+        "none".into()
+    } else {
+        v.join(", ")
+    }
+}
+
+/// One end of a needed-mesh range as grid points over the paper's mesh.
+fn range_end(n: Option<f64>, base: usize) -> String {
+    n.map_or("beyond the ladder".into(), |v| format!("{:.1}x", (v / base as f64).powi(2)))
 }
 
 fn ladder_rows(fname: &str, lad: &Ladder) -> String {

@@ -90,6 +90,8 @@ pub struct Rung {
     pub method: Method,
     pub n: usize,
     pub ppc: usize,
+    /// The step over the ladders' own (1, or [`super::plan::HALF_STEP`] for the step rung).
+    pub step_factor: f64,
     pub ratio: f64,
     pub fd: [f64; 3],
     pub fd_half: [f64; 3],
@@ -163,6 +165,8 @@ pub struct Ladders {
     /// first sample (about T/16, before the difference grows), FLIP and PPM.
     pub mesh_slope_first: [Option<Slope>; 2],
     pub twins: Vec<TwinFinding>,
+    /// FLIP's default rung on the sweep's mesh with half the step.
+    pub half_step: Option<Rung>,
 }
 
 /// Largest |measure| over the moving runs (U > 0) of each method.
@@ -329,6 +333,7 @@ fn rungs(done: &[Done<Case, CaseResult>]) -> Vec<Rung> {
                     method: e.method,
                     n: e.n,
                     ppc: e.particles_per_cell(),
+                    step_factor: e.step_factor(),
                     ratio: mv.ratio,
                     fd: mv.row.fd_end,
                     fd_half: mv.row.fd_half,
@@ -408,7 +413,7 @@ fn slope(rungs: &[Rung], x: fn(&Rung) -> f64, k: usize) -> Option<Slope> {
 }
 
 fn ladders(done: &[Done<Case, CaseResult>], n: usize, t_end: f64) -> Ladders {
-    let all = rungs(done);
+    let (all, half): (Vec<Rung>, Vec<Rung>) = rungs(done).into_iter().partition(|r| r.step_factor == 1.0);
     let mut ppc: Vec<Rung> = all.iter().filter(|r| r.method == Method::Flip && r.n == n).cloned().collect();
     ppc.sort_by_key(|r| r.ppc);
     let mesh = |m: Method| {
@@ -425,6 +430,7 @@ fn ladders(done: &[Done<Case, CaseResult>], n: usize, t_end: f64) -> Ladders {
         ppc_slope_late: late_slope(&ppc),
         mesh_slope_first: [first_sample_mesh_slope(&mesh_flip), first_sample_mesh_slope(&mesh_ppm)],
         twins: twins(done),
+        half_step: half.into_iter().next(),
         ppc_slope: [slope(&ppc, particles, 1), slope(&ppc, particles, 0)],
         mesh_slope_flip: [slope(&mesh_flip, cells, 1), slope(&mesh_flip, cells, 0)],
         mesh_slope_ppm: [slope(&mesh_ppm, cells, 1), slope(&mesh_ppm, cells, 0)],

@@ -162,6 +162,9 @@ fn ladder_history(f: &Findings) -> Figure {
         .enumerate()
         .map(|(k, r)| (format!("flip_ppc{}", r.ppc), Series::new(format!("FLIP {} ppc", r.ppc), hist(&r.fd_history)).color(k)))
         .collect();
+    if let Some(h) = &l.half_step {
+        series.push(("flip_half_step".into(), Series::new("FLIP 9 ppc, half the step", hist(&h.fd_history)).dash(Dash::Dotted).color(9)));
+    }
     if let Some(p) = &l.ppm_same_mesh {
         series.push(("ppm".into(), Series::new("PPM", hist(&p.fd_history)).dash(Dash::Dashed).color(7)));
     }

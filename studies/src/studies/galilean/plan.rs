@@ -56,6 +56,8 @@ pub enum Twin {
 /// The relative change of the step of a step twin: the size of the step difference a frame
 /// change brings when each run takes its own step is O(1); this one is a thousandth of it.
 pub const TWIN_STEP: f64 = 1e-3;
+/// The step of the step rung over the ladders' step.
+pub const HALF_STEP: f64 = 0.5;
 /// The particle displacement of a jitter twin, in particle spacings.
 pub const TWIN_JITTER: f64 = 1e-6;
 
@@ -133,7 +135,9 @@ impl StudyCase for Case {
             }
             Case::Eddy(e) => {
                 let ppc = e.ppc.map_or(String::new(), |p| format!("_ppc{}", p[0] * p[1]));
-                format!("eddy_n{}{ppc}_{}", e.n, e.method.name())
+                let f = e.step_factor();
+                let step = if (f - 1.0).abs() > 1e-9 { format!("_dt{f}") } else { String::new() };
+                format!("eddy_n{}{ppc}{step}_{}", e.n, e.method.name())
             }
             Case::Loop(l) => format!("loop_{}_x{}", l.method.name(), l.speed_ratio),
         }
@@ -191,6 +195,16 @@ impl EddySweep {
                 }
             })
             .collect()
+    }
+
+    /// A ladder rung's step over the ladders' own (Courant 0.5 at U + omega R): 1 for every
+    /// rung but the step rung, which halves it.
+    pub fn step_factor(&self) -> f64 {
+        let u = self.frames.iter().copied().fold(0.0, f64::max);
+        match (self.purpose, self.dt) {
+            (Purpose::Ladder, Some(dt)) => (dt / eddy_dt(self.n, self.t_end, u) * 1e6).round() / 1e6,
+            _ => 1.0,
+        }
     }
 
     /// Particles per cell of a FLIP run (the default 9 when not set).
@@ -327,6 +341,12 @@ pub fn eddy_dt(n: usize, t_end: f64, u_max: f64) -> f64 {
 /// A stationary and a moving run (U the even-cell frame nearest omega R) on n x n cells, with
 /// one step (Courant 0.5 at U + omega R).
 fn ladder(s: &Sizes, method: Method, n: usize, ppc: Option<[usize; 2]>) -> Case {
+    ladder_step(s, method, n, ppc, 1.0)
+}
+
+/// A ladder rung with `factor` times the ladders' step (the step rung: how much of the frame
+/// difference the time discretisation makes).
+fn ladder_step(s: &Sizes, method: Method, n: usize, ppc: Option<[usize; 2]>, factor: f64) -> Case {
     let u = frame(n, s.t_end, 1.0);
     Case::Eddy(EddySweep {
         purpose: Purpose::Ladder,
@@ -335,7 +355,7 @@ fn ladder(s: &Sizes, method: Method, n: usize, ppc: Option<[usize; 2]>) -> Case 
         n,
         t_end: s.t_end,
         frames: vec![0.0, u],
-        dt: Some(eddy_dt(n, s.t_end, u)),
+        dt: Some(eddy_dt(n, s.t_end, u) * factor),
         samples: s.samples,
         twin: None,
     })
@@ -393,6 +413,7 @@ pub fn plan(options: &Options) -> Vec<Case> {
         cases.push(ladder(&s, Method::Ppm, n, None));
     }
     cases.push(twin(&s, Method::Flip, Twin::Jitter(TWIN_JITTER)));
+    cases.push(ladder_step(&s, Method::Flip, s.n, None, HALF_STEP));
     cases.push(twin(&s, Method::Flip, Twin::Step(TWIN_STEP)));
     cases.push(twin(&s, Method::Ppm, Twin::Step(TWIN_STEP)));
     cases

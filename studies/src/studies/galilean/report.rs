@@ -375,6 +375,9 @@ fn history_table(l: &Ladders) -> String {
     let mut header: Vec<String> = vec!["t".into()];
     header.extend(l.ppc.iter().map(|r| format!("FLIP {} ppc", r.ppc)));
     header.push("exponent vs ppc".into());
+    if l.half_step.is_some() {
+        header.push("FLIP 9 ppc, half step".into());
+    }
     header.push("PPM".into());
     header.extend(l.twins.iter().map(|t| format!("{} twin {} {:.0e}", t.method.title(), t.kind, t.size)));
     let mut t = Table::new(header);
@@ -383,6 +386,9 @@ fn history_table(l: &Ladders) -> String {
         let mut row = vec![format!("{:.2}", at.t)];
         row.extend(l.ppc.iter().map(|r| value(&r.fd_history)));
         row.push(slope_text(&at.slope));
+        if let Some(h) = &l.half_step {
+            row.push(value(&h.fd_history));
+        }
         row.push(l.ppm_same_mesh.as_ref().map_or("n/a".into(), |p| value(&p.fd_history)));
         // The twins sample their own times (no frame): the nearest one.
         row.extend(l.twins.iter().map(|tw| {
@@ -503,7 +509,28 @@ fn diagnosis(f: &Findings) -> String {
             }
         )
     };
-    let verdict = format!("{growth_text} {saturation} {seed} {twins_text}");
+    let step_text = match &l.half_step {
+        Some(h) => {
+            let (a, b) = (r9.fd_history.first().map_or(f64::NAN, |p| p[2]), h.fd_history.first().map_or(f64::NAN, |p| p[2]));
+            format!(
+                "With half the step (same frames, same samples) FLIP 9 ppc's difference at the first sample is {} against {} with \
+                 the full step ({:.2}x), and {} against {} at t = {t}: {}.",
+                e2(b),
+                e2(a),
+                b / a,
+                e2(h.fd[1]),
+                e2(r9.fd[1]),
+                if b / a < 0.7 {
+                    "the time discretisation makes a large part of the seed"
+                } else {
+                    "the seed is not the time discretisation's"
+                },
+                t = l.t_end,
+            )
+        }
+        None => String::new(),
+    };
+    let verdict = format!("{growth_text} {saturation} {seed} {step_text} {twins_text}");
     format!(
         "**Why FLIP's frame difference does not fall with particles per cell.** Four candidates: the step (a frame change alters each run's own step), the sampling time, particle noise in the stationary run, and the grid part of the error. Both runs of every rung share one step and one step count, so no step difference enters the ladder; the step twin below shows what a step {step:.0e} longer does on its own. Each rung's frame difference is sampled at {k} times over the run (each where the frame has carried the eddy a whole number of cells), and twins are two stationary runs that differ only by a perturbation of the second: FLIP's particles displaced at random by {jit:.0e} of their spacing (`method.jitter`), or the step {step:.0e} longer (FLIP and PPM).\n\n\
          ![frame difference history](frame_difference_history.png)\n\n{table}\n\

@@ -2,7 +2,7 @@
 
 use super::super::analysis::{Findings, Ladder, ACCURACY, QUANTITIES};
 use super::super::plan::{Method, PAPER_PEAK_TIME};
-use super::{cost_ratios, needed_text, reference_text, sci};
+use super::{cost_ratios, counted, needed_text, reference_text, sci};
 use crate::study::{fixed, signed_pct, Agreement, Claim};
 
 /// How close to the paper's t = 7.5 FLIP's peak must come for "the same peak time".
@@ -22,6 +22,8 @@ fn frame_claims(f: &Findings) -> Vec<Claim> {
     let (flip_peak_diff, ppm_peak_diff) = (fl.ohmic_peak_relative_difference, pp.ohmic_peak_relative_difference);
     let frames_agree = flip_peak_diff.abs() < 0.10 && flip_peak_diff.abs() < ppm_peak_diff.abs();
     let peak_time = &f.resolution.references[3];
+    let finest_times = peak_time.estimates.iter().map(|e| e.richardson.finest);
+    let (t_lo, t_hi) = (finest_times.clone().fold(f64::INFINITY, f64::min), finest_times.fold(f64::NEG_INFINITY, f64::max));
     let peak_time_near = [fs, fm].iter().all(|r| (r.ohmic_peak_time - PAPER_PEAK_TIME).abs() <= PEAK_TIME_TOLERANCE);
     let fd_wins = [
         (pp.frame_difference_vorticity, fl.frame_difference_vorticity),
@@ -56,7 +58,7 @@ fn frame_claims(f: &Findings) -> Vec<Claim> {
                 _ => Agreement::No,
             },
             note: format!(
-                "FLIP's peak heating is frame-independent to {:.0}% (PPM's to {:.0}%); its peak comes at t = {:.1} on {n} x {n} ('yes' needs both frames within {PEAK_TIME_TOLERANCE} of the paper's {PAPER_PEAK_TIME}). The converged peak time: {}; FLIP's {n} x {n} peak time is {:.1} from it, so the peak time on the paper's mesh is a resolution error, not a property of the eddy.",
+                "FLIP's peak heating is frame-independent to {:.0}% (PPM's to {:.0}%); its peak comes at t = {:.1} on {n} x {n} ('yes' needs both frames within {PEAK_TIME_TOLERANCE} of the paper's {PAPER_PEAK_TIME}). The peak time from the ladders: {} (the finest rungs of the four ladders give {t_lo:.2} to {t_hi:.2}: the peak jumps between the secondary eddies' maxima from mesh to mesh); FLIP's {n} x {n} peak time is {:.1} from it.",
                 100.0 * flip_peak_diff.abs(),
                 100.0 * ppm_peak_diff.abs(),
                 0.5 * (fs.ohmic_peak_time + fm.ohmic_peak_time),
@@ -214,9 +216,9 @@ fn grid_points_claim(f: &Findings) -> Claim {
     let n = f.mesh;
     let (ls, lm) = (&f.resolution.stationary, &f.resolution.moving);
     let (rs, rm) = (needed_ratio(ls), needed_ratio(lm));
-    // The yardstick holds where every accuracy quantity's reference converged and FLIP's
-    // distance from it exceeds the reference's uncertainty.
-    let sound = [ls, lm].iter().all(|l| l.accuracy.iter().all(|a| a.reference_converged && a.flip_distance_resolved));
+    // The yardstick holds where a quantity's reference converged and FLIP's distance from it
+    // exceeds the reference's uncertainty, in both frames.
+    let sound = [ls, lm].iter().all(|l| !l.needed_from.is_empty());
     let dist = |l: &Ladder| {
         l.accuracy
             .iter()
@@ -237,7 +239,8 @@ fn grid_points_claim(f: &Findings) -> Claim {
         paper: "> 2x".into(),
         flip: format!("{n} x {n}: distance from the reference stationary {}, moving {}", dist(ls), dist(lm)),
         ppm: format!(
-            "reaches FLIP's distance in both quantities at {} (stationary), {} (moving)",
+            "reaches FLIP's distance in {} at {} (stationary), {} (moving)",
+            counted(ls),
             needed_text(ls.needed_mesh, &ls.meshes(Method::Ppm), n),
             needed_text(lm.needed_mesh, &lm.meshes(Method::Ppm), n)
         ),
@@ -250,9 +253,12 @@ fn grid_points_claim(f: &Findings) -> Claim {
             "measured against the converged reference, not against FLIP at {n} x {n}: {}. {}",
             refs.join("; "),
             if sound {
-                "Both references converged and FLIP's distance from each exceeds its uncertainty, so the count stands.".to_string()
+                format!(
+                    "The count uses the quantities whose reference converged with FLIP's distance beyond its uncertainty ({}); the others are in the accuracy table, named not converged.",
+                    counted(ls)
+                )
             } else {
-                "Not every reference converged or FLIP's distance lies within a reference's uncertainty: the count is what this ladder shows, not a converged one ('partly' at best).".to_string()
+                "No accuracy quantity has a converged reference that resolves FLIP's distance: the count is what this ladder shows, not a converged one ('partly' at best).".to_string()
             }
         ),
     }
