@@ -1,7 +1,7 @@
 //! The eddy figures: the paper's maps (Figs. 9-13, 16, 17), heating histories (Figs. 14, 15,
 //! 18-19), the frame difference and symmetry error over time, and the resolution ladder.
 
-use super::analysis::{quantity, Findings, Ladder, ACCURACY};
+use super::analysis::{quantity, Findings, Ladder};
 use super::maps::{FieldPanel, LinePanel, Maps, ParticlePanel};
 use super::plan::{FRAMES, PAPER_PEAK_TIME};
 use super::run::RunStats;
@@ -285,8 +285,7 @@ fn resolution_totals(f: &Findings) -> Figure {
             series.push((key, if frame == 1 { s.dash(Dash::Dashed) } else { s }));
         }
     }
-    let ns: Vec<f64> = r.ladder.iter().chain(&r.flip_ladder).map(|&n| n as f64).collect();
-    let (lo, hi) = (ns.iter().copied().fold(f64::INFINITY, f64::min) * 0.9, ns.iter().copied().fold(0.0, f64::max) * 1.1);
+    let (lo, hi) = x_range(f);
     let label = if q.converged {
         format!("reference Q = {:.3e} ({}, Richardson order {:.2})", q.value, q.source, q.order.unwrap_or(f64::NAN))
     } else {
@@ -303,48 +302,47 @@ fn resolution_totals(f: &Findings) -> Figure {
     series.push(("reference_band".into(), Series::reference(format!("reference ± {:.1e}", q.uncertainty), band).dash(Dash::Dotted)));
     let plot = LinePlot::new(
         "Total Ohmic heat Q = ∫H dt over one revolution on the resolution ladders",
-        Axis::log("cells across N (N x N mesh)").range(lo, hi),
+        Axis::linear("cells across N (N x N mesh)").range(lo, hi),
         Axis::linear("total heat Q (code units)").range(0.0, 1.05 * top(&series)),
     );
     Figure::line("resolution_totals", plot, series.iter().map(|(c, s)| (c.as_str(), s.clone())).collect())
 }
 
-/// Relative distance of each rung's total heat and field-energy gain from the references,
-/// with FLIP's on the paper's mesh as the level PPM must reach.
+/// Relative distance of each rung's total heat from its reference, with FLIP's on the paper's
+/// mesh (both frames) as the level PPM must reach.
 fn resolution_error(f: &Findings) -> Figure {
     let r = &f.resolution;
+    let reference = r.references[0].value;
     let mut series = Vec::new();
     for (frame, lad) in [&r.stationary, &r.moving].into_iter().enumerate() {
         for (m, (name, rungs)) in [("FLIP", &lad.flip), ("PPM", &lad.ppm)].into_iter().enumerate() {
-            for (j, &k) in ACCURACY.iter().enumerate() {
-                let reference = r.references[k].value;
-                let pts = rungs.iter().map(|x| (x.numbers.n as f64, ((quantity(&x.numbers, k) - reference) / reference).abs())).collect();
-                let short = if k == 0 { "Q" } else { "gain" };
-                let key = format!("{}_{}_{short}", name.to_lowercase(), FRAMES[frame].0);
-                let s = Series::new(format!("{name} {}: {short}", FRAMES[frame].0), pts).color(ladder_color(m, frame)).dash(if j == 0 {
-                    Dash::Solid
-                } else {
-                    Dash::Dotted
-                });
-                series.push((key, s));
-            }
+            let pts = rungs.iter().map(|x| (x.numbers.n as f64, ((quantity(&x.numbers, 0) - reference) / reference).abs())).collect();
+            let key = format!("{}_{}", name.to_lowercase(), FRAMES[frame].0);
+            let s = Series::new(format!("{name} {}", FRAMES[frame].0), pts).color(ladder_color(m, frame));
+            series.push((key, if frame == 1 { s.dash(Dash::Dashed) } else { s }));
         }
     }
-    let ns: Vec<f64> = r.ladder.iter().chain(&r.flip_ladder).map(|&n| n as f64).collect();
-    let (lo, hi) = (ns.iter().copied().fold(f64::INFINITY, f64::min) * 0.9, ns.iter().copied().fold(0.0, f64::max) * 1.1);
-    let a = &r.stationary.accuracy[0];
-    series.push((
-        "flip_paper_mesh_q".into(),
-        Series::reference(
-            format!("FLIP {0} x {0} stationary: Q's distance", f.mesh),
-            vec![(lo, a.flip_distance_relative), (hi, a.flip_distance_relative)],
-        )
-        .dash(Dash::Dashed),
-    ));
+    let (lo, hi) = x_range(f);
+    for (frame, lad) in [&r.stationary, &r.moving].into_iter().enumerate() {
+        let d = lad.accuracy[0].flip_distance_relative;
+        let label = format!("FLIP {0} x {0} {1}: the distance PPM must reach", f.mesh, FRAMES[frame].0);
+        series.push((
+            format!("flip_paper_mesh_{}", FRAMES[frame].0),
+            Series::reference(label, vec![(lo, d), (hi, d)]).dash(if frame == 0 { Dash::Dotted } else { Dash::Dashed }),
+        ));
+    }
     let plot = LinePlot::new(
-        "Distance from the converged reference: |q - q_ref| / q_ref (Q: total heat, gain: field-energy gain)",
-        Axis::log("cells across N (N x N mesh)").range(lo, hi),
-        Axis::log("relative distance from the reference"),
+        "Distance of the total heat from its reference: |Q - Q_ref| / Q_ref",
+        Axis::linear("cells across N (N x N mesh)").range(lo, hi),
+        Axis::linear("relative distance from the reference (dimensionless)").range(0.0, 1.05 * top(&series)),
     );
     Figure::line("resolution_error", plot, series.iter().map(|(c, s)| (c.as_str(), s.clone())).collect())
+}
+
+/// The x range of the resolution figures: every rung with a margin.
+fn x_range(f: &Findings) -> (f64, f64) {
+    let r = &f.resolution;
+    let ns: Vec<f64> = r.ladder.iter().chain(&r.flip_ladder).map(|&n| n as f64).collect();
+    let (lo, hi) = (ns.iter().copied().fold(f64::INFINITY, f64::min), ns.iter().copied().fold(0.0, f64::max));
+    (lo - 0.05 * (hi - lo), hi + 0.05 * (hi - lo))
 }
