@@ -408,16 +408,107 @@ pub fn twin_ratio(l: &Ladders) -> f64 {
     }
 }
 
+/// What seeds the frame difference: its first sample against ppc and against the mesh.
+fn seed_text(l: &Ladders, r9: &Rung) -> String {
+    let first = l.ppc_slope_history.first();
+    let s_first = first.map_or("n/a".into(), |a| slope_text(&a.slope));
+    let t_first = first.map_or(f64::NAN, |a| a.t);
+    let falls_early = first.and_then(|a| a.slope).is_some_and(|s| s.value + 2.0 * s.se < 0.0);
+    match first.and_then(|a| a.slope) {
+        Some(s) if falls_early => {
+            let (lo, hi) = (l.ppc.first().map_or(1.0, |r| r.ppc as f64), l.ppc.last().map_or(1.0, |r| r.ppc as f64));
+            let factor = (hi / lo).powf(-s.value);
+            let delay = r9.growth.map_or(f64::NAN, |g| factor.ln() / g.value);
+            format!(
+                "The seed does fall with ppc: at the first sample (t = {t_first:.2}) the exponent is {s_first}, so from {lo} to {hi} ppc \
+                 the seed shrinks by a factor {factor:.1}, which at the growth rate above delays saturation by only {delay:.1} time \
+                 units. More particles shrink the seed the paper means, but too little to keep the amplified difference small for a \
+                 whole revolution."
+            )
+        }
+        _ => {
+            let firsts: Vec<String> =
+                l.ppc.iter().map(|r| format!("{}: {}", r.ppc, r.fd_history.first().map_or("n/a".into(), |h| e2(h[2])))).collect();
+            let mesh_firsts: Vec<String> = l
+                .mesh_flip
+                .iter()
+                .map(|r| r.fd_history.first().map_or("n/a".into(), |h| format!("{0} x {0} (t = {1:.2}): {2}", r.n, h[0], e2(h[2]))))
+                .collect();
+            let [mf, mp] = &l.mesh_slope_first;
+            let grid = if mf.is_some_and(|s| s.value + 2.0 * s.se < 0.0) {
+                "it falls with the mesh instead, as a discretisation error of the grid does"
+            } else if mf.is_some_and(|s| s.value - 2.0 * s.se > 0.0) {
+                "it grows with the mesh, so it is set by the grid solution itself (consistent with finer meshes resolving the \
+                 thinner, faster-growing shear and current layers that the eddy's crossing of the grid perturbs first), which more \
+                 particles do not change"
+            } else {
+                "it does not fall with the mesh either"
+            };
+            format!(
+                "Even at the first sample (t = {t_first:.2}) the difference does not fall with ppc ({}; exponent {s_first}): the seed \
+                 is not particle noise but a part of FLIP's solution that ppc does not touch: the grid phase (the Lagrangean \
+                 step, the projection and the particle-grid maps act on a grid the eddy crosses in the moving frame). At each mesh's first sample FLIP's difference is {} \
+                 (exponent against the cells per side {}; PPM's {}): {grid}.",
+                firsts.join(", "),
+                mesh_firsts.join(", "),
+                slope_text(mf),
+                slope_text(mp),
+            )
+        }
+    }
+}
+
+/// The twins: how the stationary eddy amplifies a difference no frame motion made.
+fn twins_text(l: &Ladders, r9: &Rung) -> String {
+    let ratio = twin_ratio(l);
+    let t_first = l.ppc_slope_history.first().map_or(f64::NAN, |a| a.t);
+    let seed = r9.fd_history.first().map_or(f64::NAN, |h| h[2]);
+    if ratio > 0.5 {
+        format!(
+            "A displacement of FLIP's particles by {TWIN_JITTER:.0e} of their spacing, with no frame motion, grows to {ratio:.2} of the \
+             frame difference by t = {t}: the eddy amplifies any difference to that size.",
+            t = l.t_end
+        )
+    } else {
+        format!(
+            "The twins start from far smaller differences (the jitter twin ends at {ratio:.1e} of the frame difference at t = {t}), \
+             so how fast they grow tells whether the eddy amplifies any difference: {same}.",
+            t = l.t_end,
+            same = match (twin(l, Method::Flip, "jitter").and_then(|t| t.growth), r9.growth) {
+                (Some(a), Some(b)) if (a.value - b.value).abs() <= 0.3 * b.value.abs() => format!(
+                    "the jitter twin's difference grows at {} per unit time, within 30% of the frame difference's {}: the \
+                     amplification is the eddy's own, and the frame motion supplies the seed",
+                    measured(a.value, a.se),
+                    measured(b.value, b.se)
+                ),
+                (Some(a), Some(b)) => {
+                    let h = twin(l, Method::Flip, "jitter").map_or(&[][..], |t| &t.fd_history[..]);
+                    let (d0, d1) = (h.first().map_or(f64::NAN, |p| p[2]), h.last().map_or(f64::NAN, |p| p[2]));
+                    format!(
+                        "the jitter twin's difference grows at {} per unit time ({} at the first sample to {} at t = {t}, {:.0}-fold), \
+                         the frame difference at {} while it is small: the stationary eddy amplifies any difference by orders of \
+                         magnitude over a revolution, and a seed of {} at t = {t_first:.2} reaches the nonlinear phase within a \
+                         quarter of it",
+                        measured(a.value, a.se),
+                        e2(d0),
+                        e2(d1),
+                        d1 / d0,
+                        measured(b.value, b.se),
+                        e2(seed),
+                        t = l.t_end,
+                    )
+                }
+                _ => "n/a".into(),
+            }
+        )
+    }
+}
+
 /// Why FLIP's frame difference does not fall with particles per cell: its history, the
 /// exponent against ppc at each time, and the twins.
 fn diagnosis(f: &Findings) -> String {
     let l = &f.ladders;
     let Some(r9) = default_rung(l) else { return String::new() };
-    let first = l.ppc_slope_history.first();
-    let s_first = first.map_or("n/a".into(), |a| slope_text(&a.slope));
-    let t_first = first.map_or(f64::NAN, |a| a.t);
-    let falls_early = first.and_then(|a| a.slope).is_some_and(|s| s.value + 2.0 * s.se < 0.0);
-    let ratio = twin_ratio(l);
     let tw = |m: Method, kind: &str| {
         twin(l, m, kind).map_or("n/a".into(), |t| format!("{} (last quarter {})", e2(t.fd[1]), band_text(&t.late_b)))
     };
@@ -443,72 +534,8 @@ fn diagnosis(f: &Findings) -> String {
     } else {
         format!("Not every rung reaches {SATURATED} before the last quarter (latest crossing: {t_sat_max:.2}).")
     };
-    let seed = match first.and_then(|a| a.slope) {
-        Some(s) if falls_early => {
-            let (lo, hi) = (l.ppc.first().map_or(1.0, |r| r.ppc as f64), l.ppc.last().map_or(1.0, |r| r.ppc as f64));
-            let factor = (hi / lo).powf(-s.value);
-            let delay = r9.growth.map_or(f64::NAN, |g| factor.ln() / g.value);
-            format!(
-                "The seed does fall with ppc: at the first sample (t = {t_first:.2}) the exponent is {s_first}, so from {lo} to {hi} ppc \
-                 the seed shrinks by a factor {factor:.1}, which at the growth rate above delays saturation by only {delay:.1} time \
-                 units. More particles shrink the seed the paper means, but too little to keep the amplified difference small for a \
-                 whole revolution."
-            )
-        }
-        _ => {
-            let firsts: Vec<String> =
-                l.ppc.iter().map(|r| format!("{}: {}", r.ppc, r.fd_history.first().map_or("n/a".into(), |h| e2(h[2])))).collect();
-            let mesh_firsts: Vec<String> = l
-                .mesh_flip
-                .iter()
-                .map(|r| r.fd_history.first().map_or("n/a".into(), |h| format!("{0} x {0} (t = {1:.2}): {2}", r.n, h[0], e2(h[2]))))
-                .collect();
-            let [mf, mp] = &l.mesh_slope_first;
-            let grid = if mf.is_some_and(|s| s.value + 2.0 * s.se < 0.0) {
-                "it falls with the mesh instead, as a discretisation error of the grid does"
-            } else {
-                "it does not fall with the mesh either"
-            };
-            format!(
-                "Even at the first sample (t = {t_first:.2}) the difference does not fall with ppc ({}; exponent {s_first}): the seed \
-                 is not particle noise but the part of FLIP's error that ppc does not touch, the grid's (the Lagrangean phase, the \
-                 projection and the particle-grid maps act on a grid the eddy crosses in the moving frame, so their truncation \
-                 errors differ between the frames at any particle count). At each mesh's first sample FLIP's difference is {} \
-                 (exponent against the cells per side {}; PPM's {}): {grid}.",
-                firsts.join(", "),
-                mesh_firsts.join(", "),
-                slope_text(mf),
-                slope_text(mp),
-            )
-        }
-    };
-    let twins_text = if ratio > 0.5 {
-        format!(
-            "A displacement of FLIP's particles by {TWIN_JITTER:.0e} of their spacing, with no frame motion, grows to {ratio:.2} of the \
-             frame difference by t = {t}: the eddy amplifies any difference to that size.",
-            t = l.t_end
-        )
-    } else {
-        format!(
-            "The twins start from far smaller differences (the jitter twin ends at {ratio:.1e} of the frame difference at t = {t}), \
-             so how fast they grow tells whether the eddy amplifies any difference: {same}.",
-            t = l.t_end,
-            same = match (twin(l, Method::Flip, "jitter").and_then(|t| t.growth), r9.growth) {
-                (Some(a), Some(b)) if (a.value - b.value).abs() <= 0.3 * b.value.abs() => format!(
-                    "the jitter twin's difference grows at {} per unit time, within 30% of the frame difference's {}: the \
-                     amplification is the eddy's own, and the frame motion supplies the seed",
-                    measured(a.value, a.se),
-                    measured(b.value, b.se)
-                ),
-                (Some(a), Some(b)) => format!(
-                    "the jitter twin's difference grows at {} per unit time against the frame difference's {}",
-                    measured(a.value, a.se),
-                    measured(b.value, b.se)
-                ),
-                _ => "n/a".into(),
-            }
-        )
-    };
+    let seed = seed_text(l, r9);
+    let twins_text = twins_text(l, r9);
     let step_text = match &l.half_step {
         Some(h) => {
             let (a, b) = (r9.fd_history.first().map_or(f64::NAN, |p| p[2]), h.fd_history.first().map_or(f64::NAN, |p| p[2]));
@@ -764,8 +791,21 @@ fn ppc_claim(f: &Findings) -> Claim {
         ppm: format!("{n} x {n}: {}; on each mesh: {mesh}", l.ppm_same_mesh.as_ref().map_or("n/a".into(), |p| e2(p.fd[1])), n = f.n),
         agree,
         note: format!(
-            "Least-squares exponent of the frame difference of B against ppc in log-log, with its standard error; 'yes' when it is below zero by more than twice its error at t = {t}, 'partly' when only at the first sample. A stationary twin whose particles are displaced by {jit:.0e} of their spacing differs from its unperturbed run by {ratio:.2} of the 9-ppc frame difference at t = {t}: the eddy's shear layers amplify any difference to that size, whatever seeds it.",
+            "Least-squares exponent of the frame difference of B against ppc in log-log, with its standard error; 'yes' when it is below zero by more than twice its error at t = {t}, 'partly' when only at the first sample. At the first sample (t = {t1:.2}) the exponent against ppc is {s1}, against the mesh {m1}; with half the step the difference there is {h:.2}x as large{why}; every ppc rung is in the nonlinear phase (>= 0.1) by t = {sat:.2}. A stationary twin with particles displaced by {jit:.0e} of their spacing ends at {ratio:.1e} of the 9-ppc frame difference.",
             t = l.t_end,
+            t1 = l.ppc_slope_history.first().map_or(f64::NAN, |a| a.t),
+            s1 = l.ppc_slope_history.first().map_or("n/a".into(), |a| slope_text(&a.slope)),
+            m1 = slope_text(&l.mesh_slope_first[0]),
+            h = match (&l.half_step, default_rung(l)) {
+                (Some(h), Some(r)) => h.fd_history.first().map_or(f64::NAN, |p| p[2]) / r.fd_history.first().map_or(f64::NAN, |p| p[2]),
+                _ => f64::NAN,
+            },
+            sat = l.ppc.iter().map(|r| r.t_saturated.unwrap_or(f64::INFINITY)).fold(0.0, f64::max),
+            why = if first.is_some_and(|s| s.value + 2.0 * s.se < 0.0) {
+                ""
+            } else {
+                ": the seed is not particle noise nor the step but the grid solution's, and the eddy amplifies it (see the diagnosis above the claims)"
+            },
             jit = TWIN_JITTER,
             ratio = twin_ratio(l),
         ),
