@@ -111,8 +111,8 @@ fn bars(points: impl Iterator<Item = (f64, f64, f64)>) -> Vec<(f64, f64)> {
 }
 
 /// FLIP's frame difference of B against particles per cell at t_end with its band over the
-/// last quarter, PPM's on the same mesh and the twins' differences beside it, and a -1/2
-/// power through FLIP's first rung.
+/// last quarter, PPM's on the same mesh beside it, and a -1/2 power through FLIP's first rung
+/// (the twins are in the history figure).
 fn ladder_ppc(f: &Findings) -> Figure {
     let l = &f.ladders;
     let flip: Vec<(f64, f64)> = l.ppc.iter().map(|r| (r.ppc as f64, r.fd[1])).collect();
@@ -134,11 +134,6 @@ fn ladder_ppc(f: &Findings) -> Figure {
     ];
     if let Some(p) = &l.ppm_same_mesh {
         series.push(("ppm".into(), Series::new("PPM on the same mesh", vec![(lo, p.fd[1]), (hi, p.fd[1])]).dash(Dash::Dashed).color(1)));
-    }
-    for (k, t) in l.twins.iter().enumerate() {
-        let label = format!("{} twin, {} {:.0e}, no frame motion", t.method.title(), t.kind, t.size);
-        let key = format!("twin_{}_{}", t.method.name(), t.kind);
-        series.push((key, Series::new(label, vec![(lo, t.fd[1]), (hi, t.fd[1])]).dash(Dash::LongDash).marker(Marker::None).color(3 + k)));
     }
     if let Some(&(x0, y0)) = flip.first() {
         series.push(("noise".into(), Series::reference("ppc^(-1/2) (particle noise)", vec![(x0, y0), (hi, y0 * (hi / x0).powf(-0.5))])));
@@ -189,9 +184,12 @@ fn ladder_mesh(f: &Findings) -> Figure {
     let pts = |v: &[super::analysis::Rung]| v.iter().map(|r| (r.n as f64, r.fd[1])).collect::<Vec<_>>();
     let ns: Vec<f64> = l.mesh_flip.iter().chain(&l.mesh_ppm).map(|r| r.n as f64).collect();
     let (lo, hi) = (ns.iter().copied().fold(f64::INFINITY, f64::min), ns.iter().copied().fold(0.0, f64::max));
+    let band = |v: &[super::analysis::Rung]| bars(v.iter().map(|r| (r.n as f64, r.late_b.min, r.late_b.max)));
     let series = vec![
         ("flip", Series::new("FLIP (9 particles per cell)", pts(&l.mesh_flip)).color(0)),
         ("ppm", Series::new("PPM", pts(&l.mesh_ppm)).dash(Dash::Dashed).color(1)),
+        ("flip_late_band", Series::new("FLIP: min to max over the last quarter", band(&l.mesh_flip)).marker(Marker::None).color(9)),
+        ("ppm_late_band", Series::new("PPM: min to max over the last quarter", band(&l.mesh_ppm)).marker(Marker::None).color(7)),
     ];
     let axes = LinePlot::new(
         format!("Eddy, U near omega R, t = {}: frame difference against the mesh", l.t_end),
