@@ -184,12 +184,13 @@ fn ladder_mesh(f: &Findings) -> Figure {
     let pts = |v: &[super::analysis::Rung]| v.iter().map(|r| (r.n as f64, r.fd[1])).collect::<Vec<_>>();
     let ns: Vec<f64> = l.mesh_flip.iter().chain(&l.mesh_ppm).map(|r| r.n as f64).collect();
     let (lo, hi) = (ns.iter().copied().fold(f64::INFINITY, f64::min), ns.iter().copied().fold(0.0, f64::max));
-    let band = |v: &[super::analysis::Rung]| bars(v.iter().map(|r| (r.n as f64, r.late_b.min, r.late_b.max)));
+    // Each method's bars a little to its side of the mesh, so that overlapping bands stay visible.
+    let band = |v: &[super::analysis::Rung], side: f64| bars(v.iter().map(|r| (r.n as f64 * side, r.late_b.min, r.late_b.max)));
     let series = vec![
         ("flip", Series::new("FLIP (9 particles per cell)", pts(&l.mesh_flip)).color(0)),
         ("ppm", Series::new("PPM", pts(&l.mesh_ppm)).dash(Dash::Dashed).color(1)),
-        ("flip_late_band", Series::new("FLIP: min to max over the last quarter", band(&l.mesh_flip)).marker(Marker::None).color(9)),
-        ("ppm_late_band", Series::new("PPM: min to max over the last quarter", band(&l.mesh_ppm)).marker(Marker::None).color(7)),
+        ("flip_late_band", Series::new("FLIP: min to max over the last quarter", band(&l.mesh_flip, 0.98)).marker(Marker::None).color(9)),
+        ("ppm_late_band", Series::new("PPM: min to max over the last quarter", band(&l.mesh_ppm, 1.02)).marker(Marker::None).color(7)),
     ];
     let axes = LinePlot::new(
         format!("Eddy, U near omega R, t = {}: frame difference against the mesh", l.t_end),
