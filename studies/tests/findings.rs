@@ -236,22 +236,12 @@ fn walk(root: &Path) -> (usize, Vec<Violation>) {
     (files.len(), out)
 }
 
-/// Violations known at the walker's first landing, fixed at their source but waiting for their
-/// report to be rendered again by the study's owner this session (file, field).
-const AWAITING_RENDER: &[(&str, &str)] = &[
-    ("galilean/summary.json", ".findings.ladders.mesh_slope_flip[0].value"),
-    ("galilean/summary.json", ".findings.ladders.mesh_slope_flip[1].value"),
-    ("galilean/summary.json", ".findings.ladders.ppc_slope[0].value"),
-    ("galilean/summary.json", ".findings.ladders.ppc_slope[1].value"),
-];
-
 #[test]
 fn no_committed_finding_quotes_a_value_below_twice_its_error() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).parent().unwrap().join("reports");
     let (files, violations) = walk(&root);
     assert!(files >= 20, "reports/ holds {files} findings files: the walk found too few to check");
-    let awaiting = |v: &&Violation| AWAITING_RENDER.iter().any(|&(f, field)| v.file == f && v.field == field);
-    let list: Vec<String> = violations.iter().filter(|v| !awaiting(v)).map(ToString::to_string).collect();
+    let list: Vec<String> = violations.iter().map(ToString::to_string).collect();
     assert!(list.is_empty(), "{} quoted values below twice their standard error:\n{}", list.len(), list.join("\n"));
 }
 
