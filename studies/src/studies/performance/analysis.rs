@@ -141,6 +141,9 @@ pub struct Machine {
     pub load_max: f64,
     /// Cases whose load average at start or end exceeded 1.5 (a busy machine).
     pub busy_cases: Vec<String>,
+    /// Mean process CPU over wall time of the 2-thread cases' timed steps (near 2 when both
+    /// cores were theirs).
+    pub cpu_over_wall_2t: f64,
 }
 
 /// A target of the issue, with this code's number.
@@ -252,6 +255,10 @@ fn machine(rows: &[Row]) -> Machine {
         load_min: lo,
         load_max: hi,
         busy_cases: rows.iter().filter(|r| r.load_start > QUIET_LOAD || r.load_end > QUIET_LOAD).map(|r| r.id.clone()).collect(),
+        cpu_over_wall_2t: {
+            let two: Vec<f64> = rows.iter().filter(|r| r.threads == 2).map(|r| r.cpu_over_wall).collect();
+            two.iter().sum::<f64>() / two.len() as f64
+        },
     }
 }
 

@@ -58,14 +58,22 @@ fn intro(f: &Findings) -> String {
          the start (`Simulation::new`: seeding, FLIP's exact moments, the first particles -> grid) and every step. Every case \
          records its wall time, its process CPU time (all threads, user + system, from getrusage), the load average at its \
          start and end, its thread count and its commit (`cases.csv`). Commit{}: {}. **Load average over the cases: {} to {}**; {}. \
-         Times per step are means over the timed steps with their standard errors. (The framework's cost table at the end \
+         The 2-thread cases' process CPU time over their wall time is {} on average ({}). \
+         The load average includes this study's own 1 or 2 threads. Times per step are means over the timed steps with their standard errors. (The framework's cost table at the end \
          lists the thread pool of the process that ran the cases; each case ran on its own pool, whose size is in the tables \
          here.)\n\n",
         if m.commits.len() == 1 { "" } else { "s" },
         m.commits.join(", "),
         fixed(m.load_min, 2),
         fixed(m.load_max, 2),
-        busy
+        busy,
+        fixed(m.cpu_over_wall_2t, 2),
+        if m.cpu_over_wall_2t < 1.5 {
+            "below 1.5: the second core was mostly taken by other work, so the 2-thread times and speed-ups here do not \
+             measure what two cores give; the 1-thread times are the reliable ones"
+        } else {
+            "both cores were the cases'"
+        }
     )
 }
 

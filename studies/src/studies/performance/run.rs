@@ -63,9 +63,9 @@ pub struct CaseResult {
 }
 
 impl CaseResult {
-    /// The sum of the phase times (the sub-phases are inside it).
+    /// The sum of the phase times (a sub-phase's time was taken out of its phase, so both count).
     pub fn phases_s(&self) -> f64 {
-        self.phases.iter().filter(|p| p.within.is_none()).map(|p| p.wall_s).sum()
+        self.phases.iter().map(|p| p.wall_s).sum()
     }
 
     /// A phase's or sub-phase's time (0 where the run has none).
