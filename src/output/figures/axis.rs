@@ -213,18 +213,14 @@ impl Ranged for Coord {
         match &self.inner {
             Inner::Linear(c) => c.key_points(hint),
             Inner::Log(c) => {
-                let max_points = hint.max_num_points();
-                let ticks = c.key_points(hint);
-                if ticks.len() >= MIN_LOG_TICKS {
-                    return ticks;
-                }
                 let range = c.range();
-                let finer = sub_decade_key_points(range.start, range.end, max_points);
-                if finer.len() > ticks.len() {
-                    finer
-                } else {
-                    ticks
+                if range.end <= range.start * FEW_DECADES {
+                    let finer = sub_decade_key_points(range.start, range.end, hint.max_num_points());
+                    if finer.len() >= 2 {
+                        return finer;
+                    }
                 }
+                c.key_points(hint)
             }
         }
     }
@@ -279,9 +275,13 @@ fn scientific(v: f64, digits: usize) -> String {
     }
 }
 
-/// A log axis with fewer ticks than this from plotters gets the finer ticks of
-/// [`sub_decade_key_points`]: plotters gives powers of ten only, so an axis over one or two
-/// decades had one or two labels (a reader could not read a value off it).
+/// A log axis spanning at most this ratio (two and a half decades) gets the ticks of
+/// [`sub_decade_key_points`]: plotters gives powers of ten, or 1..9 multiples from the top
+/// down as far as its tick budget goes, so an axis over one or two decades had two labels, or
+/// none over its lower part (galilean's error_vs_wall_time had none below 0.1).
+const FEW_DECADES: f64 = 300.0;
+
+/// The fewest ticks [`sub_decade_key_points`] takes from a set of multiples.
 const MIN_LOG_TICKS: usize = 4;
 
 /// Ticks of a log axis over a range of a decade or two: 1-2-5 or 1..9 multiples of powers of
@@ -366,13 +366,16 @@ mod tests {
     #[test]
     fn log_axes_over_a_decade_or_two_get_at_least_four_ticks() {
         // plotters alone: 1e-8 and 1e-7 on the first, 0.05 and 0.1 on the second.
-        for (lo, hi) in [(5e-9, 8e-7), (0.03, 0.17), (28.0, 290.0)] {
+        for (lo, hi) in [(5e-9, 8e-7), (0.03, 0.17), (28.0, 290.0), (0.018, 1.1)] {
             let ticks = Span { lo, hi, log: true, names: None }.coord(10).key_points(10);
             assert!(ticks.len() >= MIN_LOG_TICKS && ticks.len() <= 10, "{lo}..{hi}: {ticks:?}");
             assert!(ticks.iter().all(|t| *t >= lo && *t <= hi), "{lo}..{hi}: {ticks:?}");
         }
         let ticks = Span { lo: 5e-9, hi: 8e-7, log: true, names: None }.coord(10).key_points(10);
         assert_eq!(ticks, vec![5e-9, 1e-8, 2e-8, 5e-8, 1e-7, 2e-7, 5e-7]);
+        // The whole range is labelled, not its top decade only.
+        let ticks = Span { lo: 0.018, hi: 1.1, log: true, names: None }.coord(10).key_points(10);
+        assert_eq!(ticks, vec![0.02, 0.05, 0.1, 0.2, 0.5, 1.0]);
     }
 
     #[test]
