@@ -231,8 +231,7 @@ pub(super) fn layout(entries: &[Entry], width: u32) -> (u32, u32, u32) {
     if entries.is_empty() {
         return (1, 0, 0);
     }
-    let font = FontDesc::new(FontFamily::Name(FONT), f64::from(LEGEND_FONT), FontStyle::Normal);
-    let widest = entries.iter().map(|e| text_size(&e.label, &font).0).max().unwrap_or(0);
+    let widest = entries.iter().map(|e| text_size(&e.label, LEGEND_FONT, FontStyle::Normal).0).max().unwrap_or(0);
     let column = SAMPLE + SAMPLE_GAP + widest + COLUMN_GAP;
     let cols = (width / column.max(1)).clamp(1, 3).min(entries.len() as u32);
     let rows = (entries.len() as u32).div_ceil(cols);

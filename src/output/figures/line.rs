@@ -373,8 +373,7 @@ fn x_label_area(x: &Span) -> u32 {
 /// The widest case name if the names of a categorical axis must be turned upright to fit.
 fn rotated_names(x: &Span) -> Option<u32> {
     let names = x.names.as_ref()?;
-    let font = FontDesc::new(FontFamily::Name(FONT), f64::from(TICK_FONT), FontStyle::Normal);
-    let widest = names.iter().map(|n| text_size(n, &font).0).max().unwrap_or(0);
+    let widest = names.iter().map(|n| text_size(n, TICK_FONT, FontStyle::Normal).0).max().unwrap_or(0);
     let slot = (PLOT_WIDTH - LEFT - RIGHT_MARGIN) / names.len().max(1) as u32;
     (widest + 6 > slot).then_some(widest)
 }
@@ -412,10 +411,9 @@ impl Prepared<'_> {
     fn x_coord(&self) -> Coord {
         let mut x = self.x.clone();
         if let (Some(_), Some(names)) = (rotated_names(&self.x), x.names.as_mut()) {
-            let font = FontDesc::new(FontFamily::Name(FONT), f64::from(TICK_FONT), FontStyle::Normal);
-            let blank = text_size("\u{a0}", &font).0.max(1);
+            let blank = text_size("\u{a0}", TICK_FONT, FontStyle::Normal).0.max(1);
             for name in names.iter_mut() {
-                let lead = text_size(name, &font).0.div_ceil(blank) as usize;
+                let lead = text_size(name, TICK_FONT, FontStyle::Normal).0.div_ceil(blank) as usize;
                 *name = format!("{}{name}", "\u{a0}".repeat(lead));
             }
         }

@@ -172,15 +172,21 @@ fn require_label(figure: &str, what: &str, label: &str) -> io::Result<()> {
     }
 }
 
-/// Width and height in pixels of `text` in `font`, as plotters lays it out.
-fn text_size(text: &str, font: &FontDesc) -> (u32, u32) {
+/// Width and height in pixels of `text` in [`FONT`] at `size` points, as plotters lays it out.
+///
+/// The font is looked up only after [`register_fonts`]: a `FontDesc` made before the
+/// registration keeps plotters' "font unavailable" for good, and its text was measured by a
+/// guess (8 px a character), so a process's first legend came out in one column, later ones in
+/// two (rt's table1_convergence was 757 px high alone, 681 px after another study's figures).
+fn text_size(text: &str, size: u32, style: FontStyle) -> (u32, u32) {
     register_fonts();
-    font.box_size(text).unwrap_or((8 * text.len() as u32, 14))
+    let font = FontDesc::new(FontFamily::Name(FONT), f64::from(size), style);
+    font.box_size(text).expect("DejaVu Sans is registered before any text is measured")
 }
 
 /// The largest font size up to `size` at which `text` fits in `width` pixels (at least 11).
 fn fitting_size(text: &str, style: FontStyle, size: u32, width: u32) -> u32 {
-    (11..=size).rev().find(|&s| text_size(text, &FontDesc::new(FontFamily::Name(FONT), f64::from(s), style)).0 <= width).unwrap_or(11)
+    (11..=size).rev().find(|&s| text_size(text, s, style).0 <= width).unwrap_or(11)
 }
 
 /// Draws a figure title centred in `area`, shrunk to fit its width.
@@ -244,5 +250,20 @@ mod test_util {
     /// Size in bytes of `<stem>.ext`.
     pub fn file_size(stem: &Path, ext: &str) -> u64 {
         std::fs::metadata(with_suffix(stem, ext)).unwrap().len()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::text_size;
+    use plotters::style::FontStyle;
+
+    /// Text is measured with DejaVu Sans's advances, not the 8 px a character of a font that is
+    /// missing: "iiii" is narrower than "WWWW" at the same size, and both grow with the size.
+    #[test]
+    fn text_is_measured_with_the_registered_font() {
+        let (narrow, wide) = (text_size("iiii", 13, FontStyle::Normal).0, text_size("WWWW", 13, FontStyle::Normal).0);
+        assert!(narrow * 3 < wide, "iiii {narrow} px, WWWW {wide} px");
+        assert!(text_size("WWWW", 26, FontStyle::Normal).0 > wide + wide / 2);
     }
 }
