@@ -13,6 +13,11 @@
 //!    velocity, less the change of the cell's magnetic energy, so that kinetic + internal +
 //!    magnetic + potential energy is conserved to round-off (the compatible form of p dV
 //!    work, viscous heating, Ohmic heating and the exchange with the field).
+//!
+//! Time accuracy: the pressure is theta-implicit but the mesh moves with u^{n+1}, so a sound
+//! wave (a = c k dt) keeps |lambda|^2 = (1 + (1 - beta) a^2) / (1 + theta a^2) per step, beta =
+//! (gamma + 1) / (2 gamma): its damping, pi a (theta + beta - 1) a period, is first order in dt
+//! for theta = 1/2 as for theta = 1 (tests/foundation.rs checks the map on the acoustic wave).
 
 pub mod magnetic;
 pub mod pressure;

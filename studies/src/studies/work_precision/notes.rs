@@ -178,7 +178,13 @@ fn time_step_notes(f: &Findings) -> String {
     let full = half.and_then(|h| implicit.iter().find(|l| l.method == h.method));
     let theta_text = match (half, full) {
         (Some(h), Some(i)) => format!(
-            " With theta = 1/2 the error at the ladder's step is {:.2} of theta = 1's ({}).",
+            " With theta = 1/2 the error at the ladder's step is {:.2} of theta = 1's ({}). Why it stays first order in dt: \
+             the force takes p* = p^n - theta dt rho c^2 div u^(n+1), but the mesh moves with u^(n+1) and the internal energy \
+             takes the work on the mean vertex velocity, so a sound wave's factor per step is |lambda|^2 = (1 + (1 - beta) a^2) \
+             / (1 + theta a^2) (a = c k dt, beta = (gamma + 1) / (2 gamma)) and it loses pi a (theta + beta - 1) of its amplitude \
+             a period: first order in dt for theta = 1 and theta = 1/2 alike (for gamma = 5/3, theta = 1/2 damps 0.375 of \
+             theta = 1's; tests/foundation.rs holds the acoustic wave to this map within 1.5e-3). A second-order step would \
+             move the mesh with the time-centred velocity (not built).",
             h.error[0] / i.error[0],
             h.method.label()
         ),
