@@ -28,6 +28,11 @@ pub struct Rung {
 }
 
 impl Rung {
+    /// The rung's time step: its variant's, or a ladder rung's own.
+    pub fn time_step(&self) -> TimeStep {
+        self.time_step.unwrap_or(RUNG_TIME_STEP)
+    }
+
     pub fn error(&self, m: Measure) -> f64 {
         m.value(self.result.measured.as_ref(), self.n).value
     }
@@ -319,9 +324,7 @@ fn time_step_ladders(quick: bool, all: &[Rung]) -> Vec<TimeStepLadder> {
                 .iter()
                 .filter_map(|&refine| {
                     let t = TimeStep { refine, theta };
-                    all.iter().find(|r| {
-                        r.problem == Problem::FastOblique && r.method == method && r.n == n && r.time_step.unwrap_or(RUNG_TIME_STEP) == t
-                    })
+                    all.iter().find(|r| r.problem == Problem::FastOblique && r.method == method && r.n == n && r.time_step() == t)
                 })
                 .collect();
             let first = runs.first()?;

@@ -146,6 +146,10 @@ impl Problem {
     /// The scene file and overrides of rung n, without the method; the oblique waves' time step
     /// divided by `refine` (1 on a ladder's rung).
     fn spec(self, label: String, n: usize, refine: u32) -> CaseSpec {
+        debug_assert!(
+            refine == 1 || matches!(self, Problem::AlfvenOblique | Problem::FastOblique),
+            "only the oblique waves take a refined time step"
+        );
         let (nx, ny) = self.mesh(n);
         let h = 1.0 / n as f64;
         let mut sets = vec![format!("mesh.nx={nx}"), format!("mesh.ny={ny}")];
@@ -288,7 +292,7 @@ impl Case {
     /// The scene file and overrides of this case.
     pub fn spec(&self) -> CaseSpec {
         let label = format!("{} {} n={}", self.problem.key(), self.method.key(), self.n);
-        let t = self.time_step.unwrap_or(RUNG_TIME_STEP);
+        let t = self.time_step();
         let spec = self.method.sets().iter().fold(self.problem.spec(label, self.n, t.refine), |spec, s| spec.with(*s));
         if self.time_step.is_some() {
             spec.with(format!("method.theta={:?}", t.theta))
