@@ -124,7 +124,7 @@ fn reference_table(f: &Findings) -> Table {
             .map_or("n/a".into(), |r| format!("{} M cell-steps/s on 1 thread ({n}^2)", fixed(r.cells as f64 / r.step_s.value / 1e6, 3))),
         per_thread(Method::Ppm, n),
     ]);
-    t.row([
+    t = t.row([
         "particle-steps per second, one core".to_string(),
         format!(
             "bandwidth bound ~{} M/s; {}-{} M/s with the quadratic weights",
@@ -134,7 +134,30 @@ fn reference_table(f: &Findings) -> Table {
         ),
         per_thread(Method::Flip, n),
         "-".into(),
+    ]);
+    t.row([
+        "particle-steps per second of FLIP's own work (the step less the shared projection and Lagrangean phase)".to_string(),
+        format!("bandwidth bound ~{} M/s a core", r::BANDWIDTH_BOUND_PER_CORE / 1e6),
+        [1, 2].iter().filter_map(|&threads| own_work(f, n, threads)).collect::<Vec<_>>().join("; "),
+        "-".into(),
     ])
+}
+
+/// FLIP's particle-steps per second over the phases of its own (the step less the projection,
+/// the pressure and the rest of the Lagrangean phase, which PPM shares), on n^2 cells.
+fn own_work(f: &Findings, n: usize, threads: usize) -> Option<String> {
+    let p = f.phase_tables.iter().find(|p| p.method == Method::Flip && p.n == n && p.threads == threads)?;
+    let shared: f64 =
+        p.phases.iter().filter(|c| ["projection", "pressure", "lagrangean_rest"].contains(&c.key.as_str())).map(|c| c.per_step_s).sum();
+    let own = p.step_s - shared;
+    let particles = f.row(Family::Scaling, Method::Flip, n, threads)?.particles as f64;
+    Some(format!(
+        "{} M/s on {threads} thread{} ({} ms of a {} ms step)",
+        fixed(particles / own / 1e6, 2),
+        if threads == 1 { "" } else { "s" },
+        ms(own),
+        ms(p.step_s)
+    ))
 }
 
 /// The phase tables shown: for each method at 256^2 and 1024^2 (the largest sizes of a quick plan).
