@@ -140,7 +140,8 @@ fn pressure_inputs(f: &Fixture) -> PressureInputs {
     PressureInputs { stiffness, ptot, predictor }
 }
 
-/// The pressure solve: assembly, numeric factorisation and solve, as every step does it.
+/// The pressure solve: assembly, numeric factorisation and solve, as every step does it
+/// (`solve`), and its three parts apart.
 fn pressure(c: &mut Criterion) {
     let mut group = c.benchmark_group("pressure");
     for n in SIZES {
@@ -151,13 +152,22 @@ fn pressure(c: &mut Criterion) {
         let mut pstar = vec![0.0; f.mesh.ncells()];
         for threads in THREADS {
             let pool = pool(threads);
+            let (stiffness, vmass) = (&inputs.stiffness, &f.grid.vmass);
             group.bench_function(BenchmarkId::new(format!("solve/{threads}t"), n), |bench| {
                 pool.install(|| {
                     bench.iter(|| {
-                        sys.solve(&f.geom, f.dt, &inputs.stiffness, &inputs.ptot, &f.grid.vmass, &inputs.predictor, &mut pstar)
-                            .expect("positive definite")
+                        sys.solve(&f.geom, f.dt, stiffness, &inputs.ptot, vmass, &inputs.predictor, &mut pstar).expect("positive definite")
                     })
                 })
+            });
+            group.bench_function(BenchmarkId::new(format!("assemble/{threads}t"), n), |bench| {
+                pool.install(|| bench.iter(|| sys.assemble(&f.geom, f.dt, stiffness, vmass)))
+            });
+            group.bench_function(BenchmarkId::new(format!("factorize/{threads}t"), n), |bench| {
+                pool.install(|| bench.iter(|| sys.factorize().expect("positive definite")))
+            });
+            group.bench_function(BenchmarkId::new(format!("substitute/{threads}t"), n), |bench| {
+                pool.install(|| bench.iter(|| sys.substitute(&f.geom, stiffness, &inputs.ptot, &inputs.predictor, &mut pstar)))
             });
         }
     }

@@ -7,7 +7,10 @@ use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
 use faer::linalg::cholesky::llt::factor::LltRegularization;
 use faer::matrix_free::conjugate_gradient::{conjugate_gradient_scratch, CgError, CgParams};
 use faer::matrix_free::{InitialGuessStatus, LinOp, Precond};
-use faer::sparse::linalg::cholesky::{factorize_symbolic_cholesky, CholeskySymbolicParams, LltRef, SymbolicCholesky};
+use faer::perm::PermRef;
+use faer::sparse::linalg::cholesky::{
+    factorize_symbolic_cholesky, CholeskySymbolicParams, LltRef, SymbolicCholesky, SymbolicCholeskyRaw, SymmetricOrdering,
+};
 use faer::sparse::linalg::SupernodalThreshold;
 use faer::sparse::{Pair, SparseColMatRef, SymbolicSparseColMat};
 use faer::{Conj, MatMut, MatRef, Par, Side};
@@ -65,6 +68,67 @@ impl Pattern {
     }
 }
 
+/// Elimination order of the points of an `extent[0] x extent[1]` grid (point `i + extent[0] j`)
+/// whose points couple to their 8 neighbours, across `periodic` axes too: nested dissection
+/// (George 1973) with lines of points as separators. A box is cut across its longer side by the
+/// middle line, or by two lines if it wraps around a periodic axis; both halves are ordered
+/// first, then the separator; boxes of at most `DISSECTION_LEAF` points are ordered row by row.
+pub fn grid_dissection(extent: [usize; 2], periodic: [bool; 2]) -> Vec<usize> {
+    let mut order = Vec::with_capacity(extent[0] * extent[1]);
+    dissect(GridBox { lo: [0, 0], len: extent, wrap: periodic }, extent[0], &mut order);
+    order
+}
+
+/// Largest box that [`grid_dissection`] does not cut.
+const DISSECTION_LEAF: usize = 16;
+
+/// A box of grid points; `wrap[d]` when it spans a periodic axis `d` whole.
+#[derive(Clone, Copy)]
+struct GridBox {
+    lo: [usize; 2],
+    len: [usize; 2],
+    wrap: [bool; 2],
+}
+
+impl GridBox {
+    /// The sub-box of the lines `from..to` along axis `d` (no longer wrapping there).
+    fn lines(self, d: usize, from: usize, to: usize) -> GridBox {
+        let mut b = self;
+        b.lo[d] += from;
+        b.len[d] = to - from;
+        b.wrap[d] = false;
+        b
+    }
+
+    fn push_rows(self, nx: usize, order: &mut Vec<usize>) {
+        for j in self.lo[1]..self.lo[1] + self.len[1] {
+            order.extend((self.lo[0]..self.lo[0] + self.len[0]).map(|i| i + nx * j));
+        }
+    }
+}
+
+fn dissect(b: GridBox, nx: usize, order: &mut Vec<usize>) {
+    // A line separates a box of at least 3 lines; a wrapping box needs two lines and 4.
+    let cuttable = |d: usize| b.len[d] >= if b.wrap[d] { 4 } else { 3 };
+    // Cut across the side that halves best: a wrapping side counts half (two lines).
+    let reach = |d: usize| if cuttable(d) { b.len[d] / if b.wrap[d] { 2 } else { 1 } } else { 0 };
+    let d = if reach(1) > reach(0) || (reach(1) == reach(0) && b.wrap[1]) { 1 } else { 0 };
+    if b.len[0] * b.len[1] <= DISSECTION_LEAF || !cuttable(d) {
+        b.push_rows(nx, order);
+        return;
+    }
+    let (n, mid) = (b.len[d], b.len[d] / 2);
+    if b.wrap[d] {
+        dissect(b.lines(d, 1, mid), nx, order);
+        dissect(b.lines(d, mid + 1, n), nx, order);
+        b.lines(d, 0, 1).push_rows(nx, order);
+    } else {
+        dissect(b.lines(d, 0, mid), nx, order);
+        dissect(b.lines(d, mid + 1, n), nx, order);
+    }
+    b.lines(d, mid, mid + 1).push_rows(nx, order);
+}
+
 /// Failure of a direct factorisation: the matrix was not numerically positive definite.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct NotPositiveDefinite;
@@ -81,8 +145,25 @@ pub struct SparseCholesky {
     factored: bool,
 }
 
+/// Size of a Cholesky factor: entries of L (diagonal included), the multiply-subtract
+/// operations of its numeric factorisation (faer's count: sum over columns of c (c + 1) / 2 + c
+/// for a column of c entries), and the number of supernodes.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FactorSize {
+    pub nnz: usize,
+    pub flops: f64,
+    pub supernodes: usize,
+}
+
 impl SparseCholesky {
+    /// Factorisation with faer's approximate-minimum-degree ordering.
     pub fn new(pattern: Pattern) -> SparseCholesky {
+        SparseCholesky::with_order(pattern, None)
+    }
+
+    /// Factorisation with a given elimination order (`order[k]` is the unknown eliminated k-th,
+    /// a permutation of `0..n`), or faer's approximate minimum degree for `None`.
+    pub fn with_order(pattern: Pattern, order: Option<&[usize]>) -> SparseCholesky {
         // faer's supernodal factorisation at every size: its heuristic picks the simplicial one
         // below ~100^2 cells, where the supernodal one is faster (pressure system at 64 x 32,
         // callgrind: 21.4 M -> 9.5 M instructions per numeric factorisation; at 64^2 on a busy
@@ -90,13 +171,49 @@ impl SparseCholesky {
         // already chooses it.
         let params =
             CholeskySymbolicParams { supernodal_flop_ratio_threshold: SupernodalThreshold::FORCE_SUPERNODAL, ..Default::default() };
-        let symbolic =
-            factorize_symbolic_cholesky(pattern.symbolic.as_ref(), Side::Lower, Default::default(), params).expect("symbolic Cholesky");
+        let inverse = order.map(|fwd| {
+            let mut inv = vec![usize::MAX; fwd.len()];
+            for (k, &i) in fwd.iter().enumerate() {
+                inv[i] = k;
+            }
+            inv
+        });
+        let ordering = match (order, &inverse) {
+            (Some(fwd), Some(inv)) => SymmetricOrdering::Custom(PermRef::new_checked(fwd, inv, pattern.dim())),
+            _ => SymmetricOrdering::Amd,
+        };
+        let symbolic = factorize_symbolic_cholesky(pattern.symbolic.as_ref(), Side::Lower, ordering, params).expect("symbolic Cholesky");
         let factor = vec![0.0; symbolic.len_val()];
         let factor_stack = MemBuffer::new(symbolic.factorize_numeric_llt_scratch::<f64>(Par::Seq, Default::default()));
         let solve_stack = MemBuffer::new(symbolic.solve_in_place_scratch::<f64>(1, Par::Seq));
         let values = vec![0.0; pattern.nnz()];
         SparseCholesky { pattern, symbolic, values, factor, factor_stack, solve_stack, factored: false }
+    }
+
+    /// Entries, operations and supernodes of the factor.
+    pub fn factor_size(&self) -> FactorSize {
+        let mut counts = vec![0usize; self.dim()];
+        let supernodes = match self.symbolic.raw() {
+            SymbolicCholeskyRaw::Supernodal(s) => {
+                for k in 0..s.n_supernodes() {
+                    let (begin, end) = (s.supernode_begin()[k], s.supernode_end()[k]);
+                    let below = s.supernode(k).pattern().len();
+                    for (t, c) in (begin..end).enumerate() {
+                        counts[c] = end - begin - t + below;
+                    }
+                }
+                s.n_supernodes()
+            }
+            SymbolicCholeskyRaw::Simplicial(s) => {
+                let col_ptr = s.col_ptr();
+                for (c, count) in counts.iter_mut().enumerate() {
+                    *count = col_ptr[c + 1] - col_ptr[c];
+                }
+                0
+            }
+        };
+        let flops = counts.iter().map(|&c| (c * (c + 1) / 2 + c) as f64).sum();
+        FactorSize { nnz: counts.iter().sum(), flops, supernodes }
     }
 
     pub fn pattern(&self) -> &Pattern {
@@ -107,8 +224,8 @@ impl SparseCholesky {
         self.pattern.dim()
     }
 
-    /// Numeric factorisation of the current values (sequential, so that results do not depend
-    /// on the number of threads).
+    /// Numeric factorisation of the current values (sequential: faer's parallel supernodal
+    /// factorisation keeps the bits but gave no speed-up here, notes/pressure.md).
     pub fn factorize(&mut self) -> Result<(), NotPositiveDefinite> {
         let a = SparseColMatRef::new(self.pattern.symbolic.as_ref(), &self.values);
         let stack = MemStack::new(&mut self.factor_stack);
@@ -125,7 +242,8 @@ impl SparseCholesky {
         r.map(|_| ()).map_err(|_| NotPositiveDefinite)
     }
 
-    /// Solve in place with the current factorisation.
+    /// Solve in place with the current factorisation (sequential: faer's parallel triangular
+    /// solves change the bits with the thread count, notes/solvers.md).
     pub fn solve_in_place(&mut self, rhs: &mut [f64]) {
         assert!(self.factored, "solve before factorisation");
         let n = rhs.len();
@@ -349,5 +467,61 @@ mod tests {
         assert!(report.iterations <= n, "{report:?}");
         let err = x.iter().zip(&y).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
         assert!(err < 1e-6, "error {err:e}");
+    }
+
+    /// The 9-point coupling of an `nx x ny` grid (periodic in y) with positive-definite values.
+    fn grid_system(nx: usize, ny: usize, order: Option<&[usize]>) -> SparseCholesky {
+        let id = |i: usize, j: usize| i + nx * (j % ny);
+        let mut entries = Vec::new();
+        for j in 0..ny {
+            for i in 0..nx {
+                for (di, dj) in [(1, 0), (0, 1), (1, 1)] {
+                    if i + di < nx {
+                        entries.push((id(i + di, j + dj), id(i, j)));
+                    }
+                }
+                if i >= 1 {
+                    entries.push((id(i - 1, j + 1), id(i, j)));
+                }
+            }
+        }
+        let mut s = SparseCholesky::with_order(Pattern::from_entries(nx * ny, entries), order);
+        for c in 0..nx * ny {
+            let range = s.pattern.symbolic.col_range(c);
+            for k in range {
+                let r = s.pattern.symbolic.row_idx()[k];
+                s.values[k] = if r == c { 9.0 + (c % 7) as f64 * 0.1 } else { -1.0 + (r % 5) as f64 * 0.01 };
+            }
+        }
+        s
+    }
+
+    #[test]
+    fn grid_dissection_orders_every_point_once() {
+        for (extent, periodic) in
+            [([1, 1], [false, false]), ([2, 5], [false, true]), ([3, 3], [true, true]), ([7, 4], [true, false]), ([33, 20], [false, true])]
+        {
+            let mut order = grid_dissection(extent, periodic);
+            order.sort_unstable();
+            assert_eq!(order, (0..extent[0] * extent[1]).collect::<Vec<_>>(), "{extent:?} {periodic:?}");
+        }
+    }
+
+    #[test]
+    fn dissection_solves_with_larger_supernodes_than_minimum_degree() {
+        let (nx, ny) = (96, 96);
+        let order = grid_dissection([nx, ny], [false, true]);
+        let mut nd = grid_system(nx, ny, Some(&order));
+        let amd = grid_system(nx, ny, None);
+        let (fnd, famd) = (nd.factor_size(), amd.factor_size());
+        // Fewer, larger supernodes (denser kernels) are why its factorisation is faster (notes/pressure.md).
+        assert!(2 * fnd.supernodes < famd.supernodes, "dissection {fnd:?}, minimum degree {famd:?}");
+        nd.factorize().unwrap();
+        let x: Vec<f64> = (0..nx * ny).map(|i| (i as f64 * 0.37).sin()).collect();
+        let mut b = vec![0.0; nx * ny];
+        nd.apply(&x, &mut b);
+        nd.solve_in_place(&mut b);
+        let err = x.iter().zip(&b).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+        assert!(err < 1e-13, "error {err:e}");
     }
 }

@@ -10,7 +10,7 @@
 //! so that the step is not limited by the sound or fast speed.
 
 use crate::mesh::{Geometry, Topology};
-use crate::solvers::{NotPositiveDefinite, Pattern, SparseCholesky};
+use crate::solvers::{grid_dissection, FactorSize, NotPositiveDefinite, Pattern, SparseCholesky};
 use crate::state::Vec3Field;
 use std::sync::Arc;
 
@@ -26,7 +26,16 @@ pub struct PressureSystem {
 const NONE: usize = usize::MAX;
 
 impl PressureSystem {
+    /// The system eliminated in the nested-dissection order of the cell grid: its factorisation
+    /// is 18-25% faster than in faer's minimum-degree order at 256^2 and 1024^2 (notes/pressure.md).
     pub fn new(topo: Arc<Topology>) -> PressureSystem {
+        let axes = &topo.axes;
+        let order = grid_dissection([axes[0].cells, axes[1].cells], [axes[0].periodic, axes[1].periodic]);
+        PressureSystem::with_order(topo, Some(&order))
+    }
+
+    /// The system with a given elimination order of the cells (faer's minimum degree for `None`).
+    pub fn with_order(topo: Arc<Topology>, order: Option<&[usize]>) -> PressureSystem {
         let nc = topo.ncells();
         let mut entries = Vec::new();
         for inc in &topo.vertex_cells {
@@ -53,7 +62,12 @@ impl PressureSystem {
             })
             .collect();
         let diagonal = (0..nc).map(|c| pattern.position(c, c)).collect();
-        PressureSystem { solver: SparseCholesky::new(pattern), element, diagonal, rhs: vec![0.0; nc], topo }
+        PressureSystem { solver: SparseCholesky::with_order(pattern, order), element, diagonal, rhs: vec![0.0; nc], topo }
+    }
+
+    /// Size of the factor of the system.
+    pub fn factor_size(&self) -> FactorSize {
+        self.solver.factor_size()
     }
 
     /// Solve for p* given p^n (total), K', vertex masses, the constrained predictor
@@ -69,6 +83,35 @@ impl PressureSystem {
         predictor: &Vec3Field,
         pstar: &mut [f64],
     ) -> Result<(), NotPositiveDefinite> {
+        self.assemble(geom, dt, stiffness, vmass);
+        self.factorize()?;
+        self.substitute(geom, stiffness, p_old, predictor, pstar);
+        Ok(())
+    }
+
+    /// Numeric factorisation of the assembled matrix.
+    pub fn factorize(&mut self) -> Result<(), NotPositiveDefinite> {
+        self.solver.factorize()
+    }
+
+    /// p* from the factorised matrix: the right-hand side and the triangular solves.
+    pub fn substitute(&mut self, geom: &Geometry, stiffness: &[f64], p_old: &[f64], predictor: &Vec3Field, pstar: &mut [f64]) {
+        let topo = &self.topo;
+        for c in 0..topo.ncells() {
+            let a = &geom.corner[c];
+            let vs = &topo.cell_vertices[c];
+            let mut div = 0.0;
+            for k in 0..4 {
+                div += a[k][0] * predictor.x[vs[k]] + a[k][1] * predictor.y[vs[k]];
+            }
+            self.rhs[c] = p_old[c] / stiffness[c] - div;
+        }
+        self.solver.solve_in_place(&mut self.rhs);
+        pstar.copy_from_slice(&self.rhs);
+    }
+
+    /// The matrix K'^-1 + dt D M^-1 D^T of the current geometry and stiffness.
+    pub fn assemble(&mut self, geom: &Geometry, dt: f64, stiffness: &[f64], vmass: &[f64]) {
         let topo = &self.topo;
         let values = &mut self.solver.values;
         values.fill(0.0);
@@ -96,18 +139,5 @@ impl PressureSystem {
                 }
             }
         }
-        self.solver.factorize()?;
-        for c in 0..topo.ncells() {
-            let a = &geom.corner[c];
-            let vs = &topo.cell_vertices[c];
-            let mut div = 0.0;
-            for k in 0..4 {
-                div += a[k][0] * predictor.x[vs[k]] + a[k][1] * predictor.y[vs[k]];
-            }
-            self.rhs[c] = p_old[c] / stiffness[c] - div;
-        }
-        self.solver.solve_in_place(&mut self.rhs);
-        pstar.copy_from_slice(&self.rhs);
-        Ok(())
     }
 }
