@@ -3,9 +3,9 @@
 //! Particle -> grid sums are scattered: each particle's weights are computed once and added
 //! to the cells (or vertices) of its stencil. Cells are processed in colour classes whose
 //! members are far enough apart that their stencils never touch the same grid point, so each
-//! class runs in parallel without races, and every grid point receives its contributions in a
-//! fixed order (class by class, particle by particle): the sums do not depend on the number
-//! of threads. Particles must be sorted by cell ([`crate::particles::Particles::sort_by_cell`]).
+//! class runs in parallel without races (one row of cells per task, see [`Schedule`]), and
+//! every grid point receives its contributions in a fixed order (class by class, particle by
+//! particle): the sums do not depend on the number of threads. Particles must be sorted by cell ([`crate::particles::Particles::sort_by_cell`]).
 
 use crate::particles::{CellIndex, Particles};
 use crate::shapes::{reach, vertex_weights, CellStencil};
@@ -24,38 +24,47 @@ fn axis_classes(axis: Axis, spacing: usize) -> Vec<Vec<usize>> {
     classes
 }
 
-/// Colour classes of cells: no two cells of a class lie within `spacing - 1` cells of each
-/// other along either axis.
-fn colour_classes(topo: &Topology, spacing: usize) -> Vec<Vec<usize>> {
-    let cx = axis_classes(topo.axes[0], spacing);
-    let cy = axis_classes(topo.axes[1], spacing);
-    let mut out = Vec::with_capacity(cx.len() * cy.len());
-    for ys in &cy {
-        for xs in &cx {
-            out.push(ys.iter().flat_map(|&j| xs.iter().map(move |&i| topo.cell(i, j))).collect());
-        }
-    }
-    out
+/// The order in which a scatter visits the cells. The colour classes of cells are the
+/// products of the axis classes (y-class major, x-class minor): no two cells of a class lie
+/// within `spacing - 1` cells of each other along either axis, so their targets are disjoint,
+/// and each target receives its contributions class by class. The schedule runs the y-classes
+/// one after the other, each row of a y-class as one parallel task, and inside a row the
+/// x-classes in order: a target still receives its sums in the order of the classes (only one
+/// row of a y-class reaches it), while a worker stays on one row's particles, contiguous in
+/// memory, across the x-passes instead of jumping between cells `spacing` apart.
+#[derive(Clone, Debug)]
+struct Schedule {
+    /// Rows of each y-class.
+    rows: Vec<Vec<usize>>,
+    /// The x-classes of a row, concatenated.
+    columns: Vec<usize>,
 }
 
-/// Colour classes by the (cell count, spacing) they were built for.
-type ClassCache = Vec<((usize, usize), Vec<Vec<usize>>)>;
+impl Schedule {
+    fn new(topo: &Topology, spacing: usize) -> Schedule {
+        let columns = axis_classes(topo.axes[0], spacing).concat();
+        Schedule { rows: axis_classes(topo.axes[1], spacing), columns }
+    }
+}
 
-/// Reusable buffers of the scatter kernels: the accumulator and the colour classes.
+/// Schedules by the (cell count, spacing) they were built for.
+type ScheduleCache = Vec<((usize, usize), Schedule)>;
+
+/// Reusable buffers of the scatter kernels: the accumulator and the schedules.
 #[derive(Clone, Debug, Default)]
 pub struct TransferScratch {
     buf: Vec<f64>,
-    classes: ClassCache,
+    schedules: ScheduleCache,
 }
 
 impl TransferScratch {
-    fn classes(&mut self, topo: &Topology, spacing: usize) -> &[Vec<usize>] {
+    fn schedule(&mut self, topo: &Topology, spacing: usize) -> &Schedule {
         let key = (topo.ncells(), spacing);
-        if let Some(k) = self.classes.iter().position(|(k2, _)| *k2 == key) {
-            return &self.classes[k].1;
+        if let Some(k) = self.schedules.iter().position(|(k2, _)| *k2 == key) {
+            return &self.schedules[k].1;
         }
-        self.classes.push((key, colour_classes(topo, spacing)));
-        &self.classes.last().expect("just pushed").1
+        self.schedules.push((key, Schedule::new(topo, spacing)));
+        &self.schedules.last().expect("just pushed").1
     }
 }
 
@@ -157,21 +166,21 @@ impl Weights {
             for a in 0..L {
                 let w = s.w[a] * s.w[3 + b];
                 // SAFETY: the stencil's cells are folded into the domain (`CellStencil`), and
-                // the scatter runs one colour class at a time.
+                // the scatter's concurrent rows have disjoint targets (`Schedule`).
                 unsafe { acc.add(s.i[a] as usize + row, values.map(|v| w * v)) };
             }
         }
     }
 }
 
-/// The accumulator shared by the workers of one colour class: N interleaved sums per target.
+/// The accumulator shared by the workers of one y-class of rows: N interleaved sums per target.
 struct Accumulator<'a, const N: usize> {
     ptr: *mut f64,
     len: usize,
     _buf: std::marker::PhantomData<&'a mut [f64]>,
 }
-// SAFETY: within one colour class the workers add to disjoint grid points (see
-// `colour_classes`), so no two threads touch the same element; `add` checks bounds.
+// SAFETY: the rows of one y-class, the only ones processed concurrently, add to disjoint grid
+// points (see `Schedule`), so no two threads touch the same element.
 unsafe impl<const N: usize> Send for Accumulator<'_, N> {}
 unsafe impl<const N: usize> Sync for Accumulator<'_, N> {}
 
@@ -180,8 +189,8 @@ impl<const N: usize> Accumulator<'_, N> {
     ///
     /// # Safety
     /// `target` is below the scatter's target count (cell weights are folded into the domain
-    /// by [`CellStencil`], vertices come from the topology), and only the workers of one colour
-    /// class call it concurrently, on disjoint targets. The bounds check of this inner loop
+    /// by [`CellStencil`], vertices come from the topology), and only the workers of one y-class
+    /// of rows call it concurrently, on disjoint targets. The bounds check of this inner loop
     /// cost 3.6% of a field-loop run (callgrind), so it is a debug assertion.
     #[inline(always)]
     unsafe fn add(&self, target: usize, values: [f64; N]) {
@@ -210,8 +219,10 @@ fn scatter<const N: usize>(
     buf.resize(N * targets, 0.0);
     {
         let acc = Accumulator::<N> { ptr: buf.as_mut_ptr(), len: buf.len(), _buf: std::marker::PhantomData };
-        for class in scratch.classes(topo, spacing) {
-            class.par_iter().for_each(|&cell| visit(cell, &acc));
+        let schedule = scratch.schedule(topo, spacing);
+        let nx = topo.nx();
+        for rows in &schedule.rows {
+            rows.par_iter().for_each(|&j| schedule.columns.iter().for_each(|&i| visit(i + nx * j, &acc)));
         }
     }
     for (k, o) in out.into_iter().enumerate() {
@@ -305,7 +316,7 @@ pub fn gather_vertices<const N: usize>(
             let values = q(k);
             let w = vertex_weights(p.xi[k] - ci as f64, p.eta[k] - cj as f64);
             for corner in 0..4 {
-                // SAFETY: a cell's vertices exist, and the classes of spacing 2 share none.
+                // SAFETY: a cell's vertices exist, and rows of one y-class of spacing 2 share none.
                 unsafe { acc.add(vs[corner], values.map(|v| w[corner] * v)) };
             }
         }
@@ -510,5 +521,71 @@ impl LeastNorm {
         }
         self.particle_values(w, out);
         rel
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use flipmhd::mesh::{Boundaries, Side};
+
+    /// The targets a source cell reaches: its folded 3 x 3 cell neighbourhood (spacing 3) or
+    /// its four vertices (spacing 2).
+    fn targets(topo: &Topology, spacing: usize, i: usize, j: usize) -> Vec<usize> {
+        if spacing == 2 {
+            return topo.cell_vertices[topo.cell(i, j)].to_vec();
+        }
+        let fold = |axis: Axis, c: isize| {
+            let n = axis.cells as isize;
+            (if axis.periodic { c.rem_euclid(n) } else { c.clamp(0, n - 1) }) as usize
+        };
+        let mut out = Vec::new();
+        for dj in -1..=1 {
+            for di in -1..=1 {
+                out.push(topo.cell(fold(topo.axes[0], i as isize + di), fold(topo.axes[1], j as isize + dj)));
+            }
+        }
+        out
+    }
+
+    /// The rows of a y-class reach disjoint targets, and every target hears from its source
+    /// cells in the order of the colour classes (y-class major, x-class minor, as the scatter
+    /// ran them before rows became its parallel unit): the sums keep their bits.
+    #[test]
+    fn schedule_keeps_the_order_of_the_colour_classes() {
+        for (nx, ny) in [(3, 3), (4, 5), (7, 8), (10, 11), (6, 13)] {
+            for (px, py) in [(true, true), (false, true), (true, false), (false, false)] {
+                let side = |p: bool| if p { [Side::Periodic, Side::Periodic] } else { [Side::Wall, Side::Wall] };
+                let mesh = Mesh::uniform(nx, ny, [[0.0, 1.0], [0.0, 1.0]], Boundaries { x: side(px), y: side(py) });
+                let topo = &mesh.topo;
+                for (spacing, count) in [(3, topo.ncells()), (2, topo.nvertices())] {
+                    let mut by_classes = vec![Vec::new(); count];
+                    for ys in axis_classes(topo.axes[1], spacing) {
+                        for xs in axis_classes(topo.axes[0], spacing) {
+                            for &j in &ys {
+                                for &i in &xs {
+                                    targets(topo, spacing, i, j).into_iter().for_each(|t| by_classes[t].push(topo.cell(i, j)));
+                                }
+                            }
+                        }
+                    }
+                    let schedule = Schedule::new(topo, spacing);
+                    let mut by_rows = vec![Vec::new(); count];
+                    for rows in &schedule.rows {
+                        let mut owner = vec![usize::MAX; count];
+                        for &j in rows {
+                            for &i in &schedule.columns {
+                                for t in targets(topo, spacing, i, j) {
+                                    assert!(owner[t] == usize::MAX || owner[t] == j, "{nx}x{ny} rows {} and {j} share {t}", owner[t]);
+                                    owner[t] = j;
+                                    by_rows[t].push(topo.cell(i, j));
+                                }
+                            }
+                        }
+                    }
+                    assert_eq!(by_rows, by_classes, "{nx}x{ny} periodic ({px}, {py}) spacing {spacing}");
+                }
+            }
+        }
     }
 }
