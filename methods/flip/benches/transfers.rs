@@ -10,7 +10,7 @@ use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Samplin
 use flipmhd::mesh::{Boundaries, Geometry, Mesh, Side};
 use flipmhd::state::GridState;
 use flipmhd_flip::particles::{CellIndex, Particles, Seeding, SortScratch};
-use flipmhd_flip::transfer::{cell_mass_magnetization, interpolate_vertices, vertex_moments, TransferScratch, Weights};
+use flipmhd_flip::transfer::{cell_mass_magnetization, interleave, interpolate_vertices, vertex_moments, TransferScratch, Weights};
 use rayon::prelude::*;
 use std::time::Duration;
 
@@ -71,12 +71,16 @@ fn transfers(c: &mut Criterion) {
             });
             group.bench_function(BenchmarkId::new(format!("to_particles/{threads}t"), n), |b| {
                 let (g, w, mesh, p) = (&f.grid, &f.weights, &f.mesh, &f.p);
-                let cells = [&g.eint[..], &g.m.x, &g.m.y, &g.m.z, &g.cmass, &g.b.x, &g.b.y, &g.b.z];
+                let (mut cells, mut vertices) = (Vec::new(), Vec::new());
                 pool.install(|| {
                     b.iter(|| {
+                        // The fields side by side per grid point, as FLIP's grid changes are.
+                        interleave([&g.eint[..], &g.m.x, &g.m.y, &g.m.z, &g.cmass, &g.b.x, &g.b.y, &g.b.z], &mut cells);
+                        interleave([&g.u.x[..], &g.u.y, &g.u.z], &mut vertices);
+                        let (cells, vertices) = (&cells, &vertices);
                         out.par_iter_mut().enumerate().for_each(|(k, o)| {
                             let c = w.interpolate(k, cells);
-                            let v = interpolate_vertices(mesh, p.xi[k], p.eta[k], [&g.u.x, &g.u.y, &g.u.z]);
+                            let v = interpolate_vertices(mesh, p.xi[k], p.eta[k], vertices);
                             *o = c.iter().sum::<f64>() + v.iter().sum::<f64>();
                         })
                     })

@@ -24,8 +24,8 @@ use crate::particles::{CellIndex, Particles, Seeding, SortScratch};
 use crate::seed::seed_particles;
 use crate::shapes::MAX_ORDER;
 use crate::transfer::{
-    cell_internal_energy, cell_mass, cell_mass_magnetization, gather_cells_updating, interpolate_vertices, vertex_moments, LeastNorm,
-    TransferScratch, Weights,
+    cell_internal_energy, cell_mass, cell_mass_magnetization, gather_cells_updating, interleave, interpolate_vertices, vertex_moments,
+    LeastNorm, TransferScratch, Weights,
 };
 use flipmhd::backend::{Backend, BackendArrays, Ctx, Method, Moved, ParticleArrays};
 use flipmhd::checkpoint::{decode, encode};
@@ -38,6 +38,7 @@ use flipmhd::simulation::Phase;
 use flipmhd::state::{GridState, Vec3Field};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
+use std::sync::atomic::{AtomicUsize, Ordering};
 
 /// How FLIP transfers the change of magnetization to the particles.
 #[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, PartialEq, Eq)]
@@ -155,14 +156,17 @@ pub struct Flip {
     raw_u: Vec3Field,
     /// N_c = sum_p S_pc (Eq. 24).
     weight_sum: Vec<f64>,
-    /// Grid changes of the step: vertex velocity, cell specific internal energy, the change
-    /// of M_c V_c, and that change over N_c (what the lumped inverse interpolates).
-    delta_u: Vec3Field,
+    /// Grid changes of the step: vertex velocity (side by side per vertex), cell specific
+    /// internal energy, the change of M_c V_c.
+    delta_u: Vec<[f64; 3]>,
     delta_e: Vec<f64>,
     delta_mv: Vec3Field,
-    delta_mv_lumped: Vec3Field,
-    /// B_c . dMV_c / N_c (the first sum of Eq. 36).
-    b_dot_q: Vec<f64>,
+    /// What the particles interpolate from the cells with a field, side by side per cell:
+    /// dE_c, dMV_c / N_c (the lumped inverse), B_c . dMV_c / N_c (the first sum of Eq. 36) and
+    /// the Lagrangean B_c.
+    cell_changes: Vec<[f64; 8]>,
+    /// B_c side by side per cell, for the particle magnetic energy.
+    b_cells: Vec<[f64; 3]>,
     /// Moment increments per particle from the series or exact inverse.
     dmu: [Vec<f64>; 3],
     negative_now: usize,
@@ -190,11 +194,11 @@ impl Flip {
             options,
             raw_u: Vec3Field::default(),
             weight_sum: Vec::new(),
-            delta_u: Vec3Field::default(),
+            delta_u: Vec::new(),
             delta_e: Vec::new(),
             delta_mv: Vec3Field::default(),
-            delta_mv_lumped: Vec3Field::default(),
-            b_dot_q: Vec::new(),
+            cell_changes: Vec::new(),
+            b_cells: Vec::new(),
             dmu: [Vec::new(), Vec::new(), Vec::new()],
             negative_now: 0,
             negative_max: 0,
@@ -233,10 +237,11 @@ impl Flip {
     /// Add the particle magnetic energy e_p = mu_p . B_p / (2 m_p) (Eq. 31a), with B_p
     /// interpolated from the grid's B, to the particle internal energies.
     fn add_magnetic_energy(&mut self, grid: &GridState) {
-        let (b, w) = (&grid.b, &self.weights);
+        interleave([&grid.b.x, &grid.b.y, &grid.b.z], &mut self.b_cells);
+        let (b, w) = (&self.b_cells, &self.weights);
         let p = &mut self.particles;
         (&mut p.eint, &p.mass, (&p.mux, &p.muy, &p.muz)).into_par_iter().enumerate().for_each(|(k, (e, &m, (mx, my, mz)))| {
-            let bp = w.interpolate(k, [&b.x, &b.y, &b.z]);
+            let bp = w.interpolate(k, b);
             *e += 0.5 * (mx * bp[0] + my * bp[1] + mz * bp[2]) / m;
         });
     }
@@ -276,12 +281,9 @@ impl Flip {
     /// Grid changes for the particles: du, di, d(MV)/N_c and B . d(MV)/N_c.
     fn grid_changes(&mut self, ctx: &Ctx, moved: &Moved, start: &GridState) {
         let lag = moved.state;
-        let du = &mut self.delta_u;
         let raw = &self.raw_u;
-        for (dst, new, old) in [(&mut du.x, &lag.u.x, &raw.x), (&mut du.y, &lag.u.y, &raw.y), (&mut du.z, &lag.u.z, &raw.z)] {
-            for v in 0..dst.len() {
-                dst[v] = new[v] - old[v];
-            }
+        for (v, du) in self.delta_u.iter_mut().enumerate() {
+            *du = [lag.u.x[v] - raw.x[v], lag.u.y[v] - raw.y[v], lag.u.z[v] - raw.z[v]];
         }
         for c in 0..self.delta_e.len() {
             self.delta_e[c] = lag.eint[c] - start.eint[c];
@@ -299,9 +301,9 @@ impl Flip {
             let n = self.weight_sum[c];
             let q = [r[0] / n, r[1] / n, r[2] / n];
             self.delta_mv.set(c, r);
-            self.delta_mv_lumped.set(c, q);
             let b = lag.b.get(c);
-            self.b_dot_q[c] = b[0] * q[0] + b[1] * q[1] + b[2] * q[2];
+            let b_dot_q = b[0] * q[0] + b[1] * q[1] + b[2] * q[2];
+            self.cell_changes[c] = [self.delta_e[c], q[0], q[1], q[2], b_dot_q, b[0], b[1], b[2]];
         }
     }
 
@@ -356,12 +358,11 @@ impl Backend for Flip {
         self.sort(ctx.mesh);
         let (nc, nv) = (ctx.mesh.ncells(), ctx.mesh.nvertices());
         self.raw_u = Vec3Field::zeros(nv);
-        self.delta_u = Vec3Field::zeros(nv);
+        self.delta_u = vec![[0.0; 3]; nv];
         self.delta_e = vec![0.0; nc];
         self.weight_sum = vec![0.0; nc];
         self.delta_mv = Vec3Field::zeros(nc);
-        self.delta_mv_lumped = Vec3Field::zeros(nc);
-        self.b_dot_q = vec![0.0; nc];
+        self.cell_changes = vec![[0.0; 8]; nc];
         if ctx.physics.field.any() && self.options.init_moments == InitMoments::Exact {
             self.exact_moments(ctx, init)?;
         }
@@ -408,16 +409,22 @@ impl Backend for Flip {
     /// internal energies with the new B (Sec. IV.B), before they give the cell internal energy.
     fn projected(&mut self, ctx: &Ctx, grid: &mut GridState) -> Result<(), Trouble> {
         let mesh = ctx.mesh;
-        if ctx.physics.field.any() {
+        let negative = if ctx.physics.field.any() {
             // e_p taken out of each particle's internal energy (with B_p from the new B), then
             // the cell internal energy and N_c = sum_p S_pc (Eq. 24), in one scatter: each sum
-            // keeps its own order, so the bits equal those of three passes.
-            let (w, b) = (&self.weights, &grid.b);
+            // keeps its own order, so the bits equal those of three passes. The particles left
+            // with a negative internal energy are counted on the way (an integer: any order).
+            interleave([&grid.b.x, &grid.b.y, &grid.b.z], &mut self.b_cells);
+            let (w, b) = (&self.weights, &self.b_cells);
             let p = &mut self.particles;
             let (mass, mux, muy, muz) = (&p.mass, &p.mux, &p.muy, &p.muz);
+            let negatives = AtomicUsize::new(0);
             let without_ep = |k: usize, e: &mut f64| {
-                let (bp, m) = (w.interpolate(k, [&b.x, &b.y, &b.z]), mass[k]);
+                let (bp, m) = (w.interpolate(k, b), mass[k]);
                 *e += -(0.5 * (mux[k] * bp[0] + muy[k] * bp[1] + muz[k] * bp[2]) / m);
+                if *e < 0.0 {
+                    negatives.fetch_add(1, Ordering::Relaxed);
+                }
                 [m * *e, 1.0]
             };
             let (eint, sums) = (&mut grid.eint, &mut self.weight_sum);
@@ -425,10 +432,11 @@ impl Backend for Flip {
             for c in 0..grid.cmass.len() {
                 grid.eint[c] /= grid.cmass[c];
             }
+            negatives.into_inner()
         } else {
             self.internal_energy(ctx, grid);
-        }
-        let negative = self.particles.eint.par_iter().filter(|e| **e < 0.0).count();
+            self.particles.eint.par_iter().filter(|e| **e < 0.0).count()
+        };
         self.negative_now = negative;
         self.negative_max = self.negative_max.max(negative);
         self.negative_events += negative;
@@ -447,20 +455,20 @@ impl Backend for Flip {
             self.solved_increments(ctx.mesh)?;
         }
         let (w, mesh, new_mesh) = (&self.weights, ctx.mesh, moved.mesh);
-        let (du, de, dq, bq, bl) = (&self.delta_u, &self.delta_e, &self.delta_mv_lumped, &self.b_dot_q, &moved.state.b);
+        let (du, de, changes) = (&self.delta_u, self.delta_e.as_chunks::<1>().0, &self.cell_changes);
         let dmu = &self.dmu;
         let p = &mut self.particles;
         let state = (&mut p.ux, &mut p.uy, &mut p.uz, &mut p.eint, &mut p.mux, &mut p.muy, &mut p.muz, &mut p.x, &mut p.y);
         (state, (&p.xi, &p.eta, &p.mass)).into_par_iter().enumerate().for_each(
             |(k, ((ux, uy, uz, e, mx, my, mz, x, y), (&xi, &eta, &m)))| {
-                let dv = interpolate_vertices(mesh, xi, eta, [&du.x, &du.y, &du.z]);
+                let dv = interpolate_vertices(mesh, xi, eta, du);
                 *ux += dv[0];
                 *uy += dv[1];
                 *uz += dv[2];
                 if !field {
-                    *e += w.interpolate(k, [de])[0];
+                    *e += w.interpolate(k, de)[0];
                 } else {
-                    let [dep, qx, qy, qz, bqp, bx, by, bz] = w.interpolate(k, [de, &dq.x, &dq.y, &dq.z, bq, &bl.x, &bl.y, &bl.z]);
+                    let [dep, qx, qy, qz, bqp, bx, by, bz] = w.interpolate(k, changes);
                     *e += dep;
                     // Eq. 24 (or the solved increments), and the internal-energy correction of
                     // Eq. 36, 1/2 (sum_c S_pc B_c . dMV_c / N_c - B_p . dmu_p), which makes the

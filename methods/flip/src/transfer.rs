@@ -128,9 +128,10 @@ impl Weights {
     }
 
     /// Value at particle `k` of N cell fields: `sum_c S_pc f_c`, summed in the order of
-    /// [`CellStencil::for_each`].
+    /// [`CellStencil::for_each`]. The fields come side by side, `f[c][n]` being field n at cell
+    /// c ([`interleave`]): a stencil point's N values are one or two cache lines, not N.
     #[inline]
-    pub fn interpolate<const N: usize>(&self, k: usize, f: [&[f64]; N]) -> [f64; N] {
+    pub fn interpolate<const N: usize>(&self, k: usize, f: &[[f64; N]]) -> [f64; N] {
         match self.order {
             2 => self.interpolate_len::<3, N>(k, f),
             1 => self.interpolate_len::<2, N>(k, f),
@@ -139,18 +140,19 @@ impl Weights {
     }
 
     #[inline(always)]
-    fn interpolate_len<const L: usize, const N: usize>(&self, k: usize, f: [&[f64]; N]) -> [f64; N] {
+    fn interpolate_len<const L: usize, const N: usize>(&self, k: usize, f: &[[f64; N]]) -> [f64; N] {
         let s = &self.stencils[k];
-        // One check per field instead of one per stencil point (those cost 6% of a run).
-        assert!(f.iter().all(|fk| fk.len() >= self.ncells), "cell field shorter than the mesh");
+        // One check per call instead of one per stencil point (those cost 6% of a run).
+        assert!(f.len() >= self.ncells, "cell field shorter than the mesh");
         let mut out = [0.0; N];
         for b in 0..L {
             let row = self.nx * s.i[3 + b] as usize;
             for a in 0..L {
                 let (c, w) = (s.i[a] as usize + row, s.w[a] * s.w[3 + b]);
-                for (o, fk) in out.iter_mut().zip(f.iter()) {
-                    // SAFETY: c < ncells (folded into the domain by `CellStencil`) <= fk.len().
-                    *o += w * unsafe { fk.get_unchecked(c) };
+                // SAFETY: c < ncells (folded into the domain by `CellStencil`) <= f.len().
+                let fc = unsafe { f.get_unchecked(c) };
+                for (o, v) in out.iter_mut().zip(fc) {
+                    *o += w * v;
                 }
             }
         }
@@ -337,19 +339,28 @@ pub fn interpolate_cells<const N: usize>(mesh: &Mesh, order: usize, xi: f64, eta
     out
 }
 
-/// Value at a particle of N vertex fields with the bilinear weights of Eq. 6.
+/// Value at a particle of N vertex fields with the bilinear weights of Eq. 6; `f[v][n]` is
+/// field n at vertex v ([`interleave`]).
 #[inline]
-pub fn interpolate_vertices<const N: usize>(mesh: &Mesh, xi: f64, eta: f64, f: [&[f64]; N]) -> [f64; N] {
+pub fn interpolate_vertices<const N: usize>(mesh: &Mesh, xi: f64, eta: f64, f: &[[f64; N]]) -> [f64; N] {
     let (i, j, s, t) = mesh.natural_cell(xi, eta);
     let vs = &mesh.topo.cell_vertices[mesh.topo.cell(i, j)];
     let w = vertex_weights(s, t);
     let mut out = [0.0; N];
     for k in 0..4 {
-        for (o, fk) in out.iter_mut().zip(f.iter()) {
-            *o += w[k] * fk[vs[k]];
+        for (o, v) in out.iter_mut().zip(&f[vs[k]]) {
+            *o += w[k] * v;
         }
     }
     out
+}
+
+/// N grid fields side by side, `out[c][n] = fields[n][c]`, for [`Weights::interpolate`] and
+/// [`interpolate_vertices`].
+pub fn interleave<const N: usize>(fields: [&[f64]; N], out: &mut Vec<[f64; N]>) {
+    let len = fields.iter().map(|f| f.len()).min().unwrap_or(0);
+    out.resize(len, [0.0; N]);
+    out.par_iter_mut().enumerate().for_each(|(c, o)| *o = fields.map(|f| f[c]));
 }
 
 /// Vertex mass and velocity from the particles (Eq. 30c).
@@ -420,7 +431,6 @@ pub fn cell_internal_energy(
 /// with (S W S^T) l = r, by matrix-free conjugate gradients.
 #[derive(Default)]
 pub struct LeastNorm {
-    at_particles: Vec<f64>,
     diagonal: Vec<f64>,
     lambda: Vec<f64>,
     residual: Vec<f64>,
@@ -428,27 +438,24 @@ pub struct LeastNorm {
     transfer: TransferScratch,
 }
 
-/// y = S W S^T l: cell values to particles and back, weighted by w.
-#[allow(clippy::too_many_arguments)]
+/// y = S W S^T l: cell values to particles and back, weighted by w, in one pass over the
+/// particles (each particle's value is interpolated where the scatter visits it).
 fn round_trip(
     mesh: &Mesh,
     w: &Weights,
     index: &CellIndex,
     weight: &(dyn Fn(usize) -> f64 + Sync),
-    at_particles: &mut [f64],
     transfer: &mut TransferScratch,
     l: &[f64],
     y: &mut [f64],
 ) {
-    at_particles.par_iter_mut().enumerate().for_each(|(k, t)| *t = w.interpolate(k, [l])[0]);
-    let at = &*at_particles;
-    gather_cells(mesh, w, index, |k| [weight(k) * at[k]], [y], transfer);
+    let l = l.as_chunks::<1>().0;
+    gather_cells(mesh, w, index, |k| [weight(k) * w.interpolate(k, l)[0]], [y], transfer);
 }
 
 impl LeastNorm {
     fn prepare(&mut self, mesh: &Mesh, w: &Weights, index: &CellIndex, weight: &(dyn Fn(usize) -> f64 + Sync)) {
         let nc = mesh.ncells();
-        self.at_particles.resize(w.len(), 0.0);
         self.lambda.resize(nc, 0.0);
         self.residual.resize(nc, 0.0);
         self.diagonal.resize(nc, 0.0);
@@ -459,7 +466,7 @@ impl LeastNorm {
 
     fn particle_values(&self, w: &Weights, out: &mut [f64]) {
         let l = &self.lambda;
-        out.par_iter_mut().enumerate().for_each(|(k, o)| *o = w.interpolate(k, [l])[0]);
+        out.par_iter_mut().enumerate().for_each(|(k, o)| *o = w.interpolate(k, l.as_chunks::<1>().0)[0]);
     }
 
     /// Solve sum_p w_p S_pc d_p = r_c in the least-norm sense; writes d into `out` (per
@@ -477,8 +484,8 @@ impl LeastNorm {
     ) -> CgReport {
         self.prepare(mesh, w, index, weight);
         let nc = mesh.ncells();
-        let LeastNorm { at_particles, diagonal, lambda, cg, transfer, .. } = self;
-        let mut apply = |l: &[f64], y: &mut [f64]| round_trip(mesh, w, index, weight, at_particles, transfer, l, y);
+        let LeastNorm { diagonal, lambda, cg, transfer, .. } = self;
+        let mut apply = |l: &[f64], y: &mut [f64]| round_trip(mesh, w, index, weight, transfer, l, y);
         lambda.fill(0.0);
         let report = conjugate_gradient(&mut apply, diagonal, r, lambda, tol, 20 * nc + 200, cg);
         self.particle_values(w, out);
@@ -501,7 +508,7 @@ impl LeastNorm {
         out: &mut [f64],
     ) -> f64 {
         self.prepare(mesh, w, index, weight);
-        let LeastNorm { at_particles, diagonal, lambda, residual, transfer, .. } = self;
+        let LeastNorm { diagonal, lambda, residual, transfer, .. } = self;
         residual.copy_from_slice(r);
         lambda.fill(0.0);
         let norm = r.iter().map(|v| v * v).sum::<f64>().sqrt();
@@ -513,7 +520,7 @@ impl LeastNorm {
                     lambda[c] += residual[c] / diagonal[c];
                 }
             }
-            round_trip(mesh, w, index, weight, at_particles, transfer, lambda, residual);
+            round_trip(mesh, w, index, weight, transfer, lambda, residual);
             for c in 0..residual.len() {
                 residual[c] = r[c] - residual[c];
             }

@@ -72,7 +72,7 @@ fn particle_grid_transfers_conserve_mass_and_momentum() {
     }
     // Grid -> particles: the momentum of interpolated increments equals the grid's.
     let du: Vec<f64> = (0..mesh.nvertices()).map(|_| rng.random_range(-1.0..1.0)).collect();
-    let particles: f64 = (0..p.len()).map(|k| p.mass[k] * interpolate_vertices(&mesh, p.xi[k], p.eta[k], [&du])[0]).sum();
+    let particles: f64 = (0..p.len()).map(|k| p.mass[k] * interpolate_vertices(&mesh, p.xi[k], p.eta[k], du.as_chunks::<1>().0)[0]).sum();
     let grid_momentum: f64 = (0..mesh.nvertices()).map(|v| grid.vmass[v] * du[v]).sum();
     let scale: f64 = (0..mesh.nvertices()).map(|v| (grid.vmass[v] * du[v]).abs()).sum();
     assert!((particles - grid_momentum).abs() / scale < 1e-12);
