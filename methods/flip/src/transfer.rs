@@ -207,13 +207,14 @@ impl<const N: usize> Accumulator<'_, N> {
 
 /// Scatter particle contributions: for each source cell, `visit(cell, acc)` adds to `acc`
 /// for every grid point its particles touch; `spacing` separates the cells of a colour
-/// class so that their targets are disjoint.
+/// class so that their targets are disjoint. `row(j)` runs before the cells of row j.
 fn scatter<const N: usize>(
     topo: &Topology,
     spacing: usize,
     targets: usize,
     out: [&mut [f64]; N],
     scratch: &mut TransferScratch,
+    row: impl Fn(usize) + Sync,
     visit: impl Fn(usize, &Accumulator<'_, N>) + Sync,
 ) {
     let mut buf = std::mem::take(&mut scratch.buf);
@@ -224,13 +225,32 @@ fn scatter<const N: usize>(
         let schedule = scratch.schedule(topo, spacing);
         let nx = topo.nx();
         for rows in &schedule.rows {
-            rows.par_iter().for_each(|&j| schedule.columns.iter().for_each(|&i| visit(i + nx * j, &acc)));
+            rows.par_iter().for_each(|&j| {
+                row(j);
+                schedule.columns.iter().for_each(|&i| visit(i + nx * j, &acc));
+            });
         }
     }
     for (k, o) in out.into_iter().enumerate() {
         o.par_iter_mut().enumerate().for_each(|(c, v)| *v = buf[N * c + k]);
     }
     scratch.buf = buf;
+}
+
+/// Ask the cache for `items` (a hint: no effect on any value).
+#[inline]
+fn prefetch<T>(items: &[T]) {
+    #[cfg(target_arch = "x86_64")]
+    {
+        use std::arch::x86_64::{_mm_prefetch, _MM_HINT_T1};
+        let (ptr, bytes) = (items.as_ptr().cast::<i8>(), std::mem::size_of_val(items));
+        for offset in (0..bytes).step_by(64) {
+            // SAFETY: the address lies inside `items`; a prefetch never faults nor writes.
+            unsafe { _mm_prefetch::<_MM_HINT_T1>(ptr.add(offset)) };
+        }
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    let _ = items;
 }
 
 /// Per-cell sums `out_k[c] = sum_p S_pc q_k(p)` for N particle quantities at once (Eqs. 7a, 9).
@@ -243,8 +263,12 @@ pub fn gather_cells<const N: usize>(
     scratch: &mut TransferScratch,
 ) {
     let topo = &mesh.topo;
-    let order = w.order;
-    scatter(topo, 2 * reach(order) + 1, topo.ncells(), out, scratch, |cell, acc| {
+    let (order, nx) = (w.order, topo.nx());
+    // The first x-pass over a row visits every `spacing`-th cell: the row's weights are asked
+    // for in one sweep ahead of it (the load of a particle's stencil starts the chain of
+    // dependent loads of its scatter).
+    let row = |j: usize| prefetch(&w.stencils[index.start[nx * j]..index.start[nx * (j + 1)]]);
+    scatter(topo, 2 * reach(order) + 1, topo.ncells(), out, scratch, row, |cell, acc| {
         let particles = index.start[cell]..index.start[cell + 1];
         match order {
             2 => particles.for_each(|k| w.scatter_len::<3, N>(k, q(k), acc)),
@@ -311,18 +335,26 @@ pub fn gather_vertices<const N: usize>(
     scratch: &mut TransferScratch,
 ) {
     let topo = &mesh.topo;
-    scatter(topo, 2, topo.nvertices(), out, scratch, |cell, acc| {
-        let vs = &topo.cell_vertices[cell];
-        let (ci, cj) = topo.cell_ij(cell);
-        for k in index.start[cell]..index.start[cell + 1] {
-            let values = q(k);
-            let w = vertex_weights(p.xi[k] - ci as f64, p.eta[k] - cj as f64);
-            for corner in 0..4 {
-                // SAFETY: a cell's vertices exist, and rows of one y-class of spacing 2 share none.
-                unsafe { acc.add(vs[corner], values.map(|v| w[corner] * v)) };
+    scatter(
+        topo,
+        2,
+        topo.nvertices(),
+        out,
+        scratch,
+        |_| {},
+        |cell, acc| {
+            let vs = &topo.cell_vertices[cell];
+            let (ci, cj) = topo.cell_ij(cell);
+            for k in index.start[cell]..index.start[cell + 1] {
+                let values = q(k);
+                let w = vertex_weights(p.xi[k] - ci as f64, p.eta[k] - cj as f64);
+                for corner in 0..4 {
+                    // SAFETY: a cell's vertices exist, and rows of one y-class of spacing 2 share none.
+                    unsafe { acc.add(vs[corner], values.map(|v| w[corner] * v)) };
+                }
             }
-        }
-    });
+        },
+    );
 }
 
 /// Value at a point of N cell fields: `sum_c S_pc f_c` (the weights evaluated here; the
