@@ -40,11 +40,10 @@ impl Sum {
     #[inline]
     pub fn add(&mut self, v: f64) {
         let t = self.sum + v;
-        if self.sum.abs() >= v.abs() {
-            self.carry += (self.sum - t) + v;
-        } else {
-            self.carry += (v - t) + self.sum;
-        }
+        // The larger and the smaller term chosen by a select rather than a branch (the same
+        // operations; a sum that changes sign made the branch unpredictable).
+        let (big, small) = if self.sum.abs() >= v.abs() { (self.sum, v) } else { (v, self.sum) };
+        self.carry += (big - t) + small;
         self.sum = t;
     }
 

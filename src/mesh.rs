@@ -379,7 +379,7 @@ impl Mesh {
         let mut q = q;
         for d in 0..2 {
             if self.topo.axes[d].periodic {
-                q[d] = lo[d] + (q[d] - lo[d]).rem_euclid(len[d]);
+                q[d] = lo[d] + wrap_period(q[d] - lo[d], len[d]);
             }
         }
         if let Some(cart) = self.cartesian {
@@ -387,7 +387,7 @@ impl Mesh {
             for d in 0..2 {
                 let n = self.topo.axes[d].cells as f64;
                 let s = (q[d] - cart.origin[d]) / cart.spacing[d];
-                let s = if self.topo.axes[d].periodic { s.rem_euclid(n) } else { s };
+                let s = if self.topo.axes[d].periodic { wrap_period(s, n) } else { s };
                 if !(-1e-12..=n + 1e-12).contains(&s) {
                     return None;
                 }
@@ -449,6 +449,22 @@ impl Mesh {
             }
         }
         None
+    }
+}
+
+/// `x.rem_euclid(len)` (len > 0), exactly, without the `fmod` call for the points within a
+/// period of the domain (every located particle): there `fmod` is `x`, or `x - len` exactly
+/// (Sterbenz), and `rem_euclid` adds `len` to a negative remainder.
+#[inline]
+fn wrap_period(x: f64, len: f64) -> f64 {
+    if x >= 0.0 && x < len {
+        x
+    } else if x < 0.0 && x > -len {
+        x + len
+    } else if x >= len && x < 2.0 * len {
+        x - len
+    } else {
+        x.rem_euclid(len)
     }
 }
 
@@ -543,6 +559,18 @@ mod tests {
 
     fn walls_periodic() -> Boundaries {
         Boundaries { x: [Side::Wall, Side::Wall], y: [Side::Periodic, Side::Periodic] }
+    }
+
+    #[test]
+    fn wrap_period_is_rem_euclid() {
+        for len in [1.0, 0.3, 7.0, 64.0, 1e-3, 1e300] {
+            let mut xs = vec![0.0, -0.0, len, -len, 2.0 * len, -2.0 * len, 3.5 * len, -3.5 * len, f64::NAN, f64::INFINITY];
+            xs.extend((0..4000).map(|k| (k as f64 - 2000.0) * 0.00137 * len));
+            xs.extend([len * (1.0 - f64::EPSILON), -len * (1.0 - f64::EPSILON), 2.0 * len * (1.0 - f64::EPSILON), f64::MIN_POSITIVE]);
+            for x in xs {
+                assert_eq!(wrap_period(x, len).to_bits(), x.rem_euclid(len).to_bits(), "x = {x:e}, len = {len:e}");
+            }
+        }
     }
 
     #[test]

@@ -2,7 +2,8 @@
 //! on 1 and 2 threads: the particle -> grid gathers of step 1 (vertex mass and momentum,
 //! Eq. 30c; cell mass and magnetization, Eqs. 7a, 9), the grid -> particle interpolation of
 //! step 3 (the eight cell fields and three vertex fields of Eqs. 24 and 36), and the
-//! bookkeeping of step 4 (cell assignment, counting sort, the weights of the next step).
+//! bookkeeping of step 4 (cell assignment, counting sort, the weights of the next step), with
+//! the particles in place (`sort`, the sort finds them in order) and moved (`sort_moved`).
 //!
 //! `cargo bench -p flipmhd-flip --bench transfers`; `-- '/256$'` runs one size.
 
@@ -83,6 +84,22 @@ fn transfers(c: &mut Criterion) {
                             let v = interpolate_vertices(mesh, p.xi[k], p.eta[k], vertices);
                             *o = c.iter().sum::<f64>() + v.iter().sum::<f64>();
                         })
+                    })
+                })
+            });
+            // The particles moved by a fraction of a cell (back and forth, as convection does
+            // in a step): most of them keep their cell, some cross to a neighbour.
+            group.bench_function(BenchmarkId::new(format!("sort_moved/{threads}t"), n), |b| {
+                let mut shift = [0.23, 0.11];
+                pool.install(|| {
+                    b.iter(|| {
+                        let [nx, ny] = [n as f64; 2];
+                        f.p.xi.par_iter_mut().for_each(|x| *x = (*x + shift[0]).rem_euclid(nx));
+                        f.p.eta.par_iter_mut().for_each(|y| *y = (*y + shift[1]).rem_euclid(ny));
+                        shift = shift.map(|s| -s);
+                        f.p.assign_cells(&f.mesh);
+                        f.p.sort_by_cell(f.mesh.ncells(), &mut f.index, &mut sort);
+                        f.weights.update(&f.mesh, ORDER, &f.p);
                     })
                 })
             });

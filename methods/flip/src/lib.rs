@@ -217,6 +217,11 @@ impl Flip {
 
     fn sort(&mut self, mesh: &Mesh) {
         self.particles.assign_cells(mesh);
+        self.sort_located(mesh);
+    }
+
+    /// [`Flip::sort`] for particles whose cells are already assigned (by the convection).
+    fn sort_located(&mut self, mesh: &Mesh) {
         self.particles.sort_by_cell(mesh.ncells(), &mut self.index, &mut self.sort);
         self.weights.update(mesh, self.order, &self.particles);
     }
@@ -493,24 +498,24 @@ impl Backend for Flip {
     /// (reflected at walls, wrapped across periodic seams) and the particles re-sorted by cell.
     fn convect(&mut self, ctx: &Ctx, _moved: &Moved) -> Result<(), Trouble> {
         let euler = ctx.mesh;
+        let (topo, walls) = (&euler.topo, Walls::of(euler));
         let p = &mut self.particles;
-        let fail =
-            (&mut p.xi, &mut p.eta, &mut p.x, &mut p.y, &p.cell).into_par_iter().enumerate().find_map_any(|(k, (xi, eta, x, y, &cell))| {
-                let q = reflect_into(euler, [*x, *y]);
-                match euler.locate(q, cell as usize) {
-                    Some(n) => {
-                        *xi = n[0];
-                        *eta = n[1];
-                        let w = euler.position(n[0], n[1]);
-                        *x = w[0];
-                        *y = w[1];
-                        None
-                    }
-                    None => Some(k),
-                }
-            });
+        // Locate, position on the Eulerian mesh and cell, in one pass; the first particle that
+        // cannot be located is reported (the same one on any number of threads).
+        let fail = (&mut p.xi, &mut p.eta, &mut p.x, &mut p.y, &mut p.cell).into_par_iter().enumerate().find_map_first(
+            |(k, (xi, eta, x, y, cell))| {
+                let Some(n) = euler.locate(walls.reflect([*x, *y]), *cell as usize) else {
+                    return Some(k);
+                };
+                (*xi, *eta) = (n[0], n[1]);
+                [*x, *y] = euler.position(n[0], n[1]);
+                let (i, j, _, _) = euler.natural_cell(n[0], n[1]);
+                *cell = topo.cell(i, j) as u32;
+                None
+            },
+        );
         if let Some(k) = fail {
-            let (i, j) = euler.topo.cell_ij(self.particles.cell[k] as usize);
+            let (i, j) = topo.cell_ij(self.particles.cell[k] as usize);
             return Err(Trouble::new(
                 Place::Particle { index: k, cell_i: i, cell_j: j },
                 "position",
@@ -519,7 +524,7 @@ impl Backend for Flip {
             ));
         }
         let t0 = std::time::Instant::now();
-        self.sort(euler);
+        self.sort_located(euler);
         self.sort_time += t0.elapsed();
         Ok(())
     }
@@ -622,19 +627,31 @@ impl Backend for Flip {
     }
 }
 
-/// Reflect a point that crossed a wall back into the domain (walls are straight lines).
-fn reflect_into(mesh: &Mesh, q: [f64; 2]) -> [f64; 2] {
-    let (lo, len) = mesh.domain();
-    let mut q = q;
-    for d in 0..2 {
-        if !mesh.topo.axes[d].periodic {
-            let hi = lo[d] + len[d];
-            if q[d] < lo[d] {
-                q[d] = 2.0 * lo[d] - q[d];
-            } else if q[d] > hi {
-                q[d] = 2.0 * hi - q[d];
+/// The walls of the domain (straight lines): where a particle that crossed one is reflected.
+struct Walls {
+    /// Per axis, the lower and upper wall coordinates; `None` for a periodic axis.
+    bounds: [Option<[f64; 2]>; 2],
+}
+
+impl Walls {
+    fn of(mesh: &Mesh) -> Walls {
+        let (lo, len) = mesh.domain();
+        Walls { bounds: [0, 1].map(|d| (!mesh.topo.axes[d].periodic).then(|| [lo[d], lo[d] + len[d]])) }
+    }
+
+    /// Reflect a point that crossed a wall back into the domain.
+    #[inline]
+    fn reflect(&self, q: [f64; 2]) -> [f64; 2] {
+        let mut q = q;
+        for d in 0..2 {
+            if let Some([lo, hi]) = self.bounds[d] {
+                if q[d] < lo {
+                    q[d] = 2.0 * lo - q[d];
+                } else if q[d] > hi {
+                    q[d] = 2.0 * hi - q[d];
+                }
             }
         }
+        q
     }
-    q
 }

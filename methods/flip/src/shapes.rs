@@ -45,18 +45,29 @@ pub fn bspline(order: usize, x: f64) -> f64 {
 /// `(index, weight)` for `order + 1` entries (an index may repeat after folding at a wall).
 #[inline]
 pub fn cell_stencil_1d(order: usize, axis: Axis, xi: f64) -> ([usize; MAX_ORDER + 1], [f64; MAX_ORDER + 1]) {
+    match order {
+        0 => stencil_1d::<0>(axis, xi),
+        1 => stencil_1d::<1>(axis, xi),
+        _ => stencil_1d::<2>(axis, xi),
+    }
+}
+
+/// [`cell_stencil_1d`] for a fixed order (the spline's branches and the loop resolved at
+/// compile time; the same arithmetic, so the same bits).
+#[inline(always)]
+fn stencil_1d<const ORDER: usize>(axis: Axis, xi: f64) -> ([usize; MAX_ORDER + 1], [f64; MAX_ORDER + 1]) {
     let n = axis.cells as isize;
     // First cell whose centre is within reach: centres at c + 1/2.
-    let first = match order {
+    let first = match ORDER {
         0 => floor(xi),
         1 => floor(xi - 0.5),
         _ => floor(xi) - 1,
     };
     let mut idx = [0usize; MAX_ORDER + 1];
     let mut w = [0.0; MAX_ORDER + 1];
-    for k in 0..=order {
+    for k in 0..=ORDER {
         let c = first + k as isize;
-        w[k] = bspline(order, c as f64 + 0.5 - xi);
+        w[k] = bspline(ORDER, c as f64 + 0.5 - xi);
         idx[k] = fold_cell(axis, c, n);
     }
     (idx, w)
@@ -79,7 +90,17 @@ pub fn floor(x: f64) -> isize {
 #[inline]
 fn fold_cell(axis: Axis, c: isize, n: isize) -> usize {
     if axis.periodic {
-        c.rem_euclid(n) as usize
+        // `c.rem_euclid(n)`, without the integer division for the period either side that a
+        // stencil reaches (a division per stencil point was most of the weights' cost).
+        if (0..n).contains(&c) {
+            c as usize
+        } else if (-n..0).contains(&c) {
+            (c + n) as usize
+        } else if (n..2 * n).contains(&c) {
+            (c - n) as usize
+        } else {
+            c.rem_euclid(n) as usize
+        }
     } else if c < 0 {
         (-1 - c).min(n - 1) as usize
     } else if c >= n {
@@ -111,9 +132,19 @@ pub struct CellStencil {
 impl CellStencil {
     #[inline]
     pub fn new(order: usize, axes: [Axis; 2], xi: f64, eta: f64) -> CellStencil {
-        let (ix, wx) = cell_stencil_1d(order, axes[0], xi);
-        let (iy, wy) = cell_stencil_1d(order, axes[1], eta);
-        CellStencil { ix, wx, iy, wy, len: order + 1 }
+        match order {
+            0 => CellStencil::of_order::<0>(axes, xi, eta),
+            1 => CellStencil::of_order::<1>(axes, xi, eta),
+            _ => CellStencil::of_order::<2>(axes, xi, eta),
+        }
+    }
+
+    /// [`CellStencil::new`] for a fixed order, for loops that choose the order once.
+    #[inline(always)]
+    pub fn of_order<const ORDER: usize>(axes: [Axis; 2], xi: f64, eta: f64) -> CellStencil {
+        let (ix, wx) = stencil_1d::<ORDER>(axes[0], xi);
+        let (iy, wy) = stencil_1d::<ORDER>(axes[1], eta);
+        CellStencil { ix, wx, iy, wy, len: ORDER + 1 }
     }
 
     /// Visit every `(cell, weight)` of the stencil; `nx` is the number of cells along x.

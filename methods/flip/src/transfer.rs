@@ -102,15 +102,11 @@ impl Weights {
         self.nx = mesh.topo.nx();
         self.ncells = mesh.ncells();
         self.stencils.resize(p.len(), Packed::default());
-        self.stencils.par_iter_mut().zip(p.xi.par_iter().zip(p.eta.par_iter())).for_each(|(s, (&xi, &eta))| {
-            let st = CellStencil::new(order, axes, xi, eta);
-            for a in 0..st.len {
-                s.w[a] = st.wx[a];
-                s.w[3 + a] = st.wy[a];
-                s.i[a] = st.ix[a] as u32;
-                s.i[3 + a] = st.iy[a] as u32;
-            }
-        });
+        match order {
+            0 => pack_stencils::<0>(axes, p, &mut self.stencils),
+            1 => pack_stencils::<1>(axes, p, &mut self.stencils),
+            _ => pack_stencils::<2>(axes, p, &mut self.stencils),
+        }
     }
 
     /// B-spline order of the weights.
@@ -173,6 +169,19 @@ impl Weights {
             }
         }
     }
+}
+
+/// Every particle's stencil of a fixed order, packed (the order chosen once, outside the loop).
+fn pack_stencils<const ORDER: usize>(axes: [Axis; 2], p: &Particles, stencils: &mut [Packed]) {
+    stencils.par_iter_mut().zip(p.xi.par_iter().zip(p.eta.par_iter())).for_each(|(s, (&xi, &eta))| {
+        let st = CellStencil::of_order::<ORDER>(axes, xi, eta);
+        for a in 0..=ORDER {
+            s.w[a] = st.wx[a];
+            s.w[3 + a] = st.wy[a];
+            s.i[a] = st.ix[a] as u32;
+            s.i[3 + a] = st.iy[a] as u32;
+        }
+    });
 }
 
 /// The accumulator shared by the workers of one y-class of rows: N interleaved sums per target.
