@@ -1,6 +1,6 @@
 //! The performance study's REPORT.md section, its claim and its data tables.
 
-use super::analysis::{error_of, Findings, PhaseTable, Row, Target, PHASE_ROWS, QUIET_LOAD};
+use super::analysis::{error_of, Findings, Machine, PhaseTable, Row, Target, PHASE_ROWS, QUIET_LOAD};
 use super::plan::{Family, Method};
 use super::reference as r;
 use crate::study::format::{fixed, sci};
@@ -68,13 +68,28 @@ fn intro(f: &Findings) -> String {
         fixed(m.load_max, 2),
         busy,
         fixed(m.cpu_over_wall_2t, 2),
-        if m.cpu_over_wall_2t < 1.5 {
-            "below 1.5: the second core was mostly taken by other work, so the 2-thread times and speed-ups here do not \
-             measure what two cores give; the 1-thread times are the reliable ones"
-        } else {
-            "both cores were the cases'"
-        }
+        parallelism(m)
     )
+}
+
+/// What the 2-thread cases' CPU over wall time says: their own parallelism when nothing else ran
+/// (a load average of at most 2, this study's own threads included, on 2 cores), else that
+/// other work shared the cores.
+fn parallelism(m: &Machine) -> String {
+    if m.load_max <= 2.0 {
+        format!(
+            "the cases' own parallelism: a load average of at most {} on 2 cores, this study's threads included, leaves no \
+             room for other work, so a ratio below 2 is the share of the step that runs on one thread (the pressure \
+             factorisation and the triangular solves are sequential)",
+            fixed(m.load_max, 2)
+        )
+    } else {
+        format!(
+            "the load average reached {}: other work shared the 2 cores, so the 2-thread times and speed-ups do not measure \
+             what two cores give; the 1-thread times are the reliable ones",
+            fixed(m.load_max, 2)
+        )
+    }
 }
 
 fn status(t: &Target) -> &'static str {
