@@ -42,10 +42,13 @@ fn step(c: &mut Criterion) {
             // Particle-steps for FLIP, cell-steps for PPM.
             let per_cell = if method == "flip" { 9 } else { 1 };
             group.throughput(Throughput::Elements((per_cell * n * n) as u64));
-            let mut sim = simulation(n, method);
+            // Built on first use: criterion calls a routine only when its id passes the filter, so a
+            // filtered run does not pay for the starts it skips (FLIP's 1024^2 exact start is ~44 s).
+            let mut sim: Option<Simulation> = None;
             for threads in [1usize, 2] {
                 let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().expect("thread pool");
                 group.bench_with_input(BenchmarkId::new(format!("{method}/{threads}t"), n), &n, |b, _| {
+                    let sim = sim.get_or_insert_with(|| simulation(n, method));
                     pool.install(|| b.iter(|| sim.advance().expect("step")))
                 });
             }
