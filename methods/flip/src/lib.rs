@@ -20,7 +20,7 @@ pub mod seed;
 pub mod shapes;
 pub mod transfer;
 
-use crate::particles::{CellIndex, Particles, Seeding, SortScratch};
+use crate::particles::{cell_at, CellIndex, Particles, Seeding, SortScratch};
 use crate::seed::seed_particles;
 use crate::shapes::MAX_ORDER;
 use crate::transfer::{
@@ -509,8 +509,7 @@ impl Backend for Flip {
                 };
                 (*xi, *eta) = (n[0], n[1]);
                 [*x, *y] = euler.position(n[0], n[1]);
-                let (i, j, _, _) = euler.natural_cell(n[0], n[1]);
-                *cell = topo.cell(i, j) as u32;
+                *cell = cell_at(euler, n[0], n[1]);
                 None
             },
         );

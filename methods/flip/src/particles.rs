@@ -122,11 +122,7 @@ impl Particles {
     /// Recompute each particle's cell from its natural coordinates.
     pub fn assign_cells(&mut self, mesh: &Mesh) {
         use rayon::prelude::*;
-        let topo = &mesh.topo;
-        self.cell.par_iter_mut().zip(self.xi.par_iter().zip(self.eta.par_iter())).for_each(|(c, (&xi, &eta))| {
-            let (i, j, _, _) = mesh.natural_cell(xi, eta);
-            *c = topo.cell(i, j) as u32;
-        });
+        self.cell.par_iter_mut().zip(self.xi.par_iter().zip(self.eta.par_iter())).for_each(|(c, (&xi, &eta))| *c = cell_at(mesh, xi, eta));
     }
 
     /// Stable counting sort by cell, using `scratch` as the buffers; fills `index`.
@@ -197,6 +193,13 @@ impl Particles {
             std::mem::swap(v, ids);
         }
     }
+}
+
+/// The cell holding natural coordinates (xi, eta).
+#[inline]
+pub fn cell_at(mesh: &Mesh, xi: f64, eta: f64) -> u32 {
+    let (i, j, _, _) = mesh.natural_cell(xi, eta);
+    mesh.topo.cell(i, j) as u32
 }
 
 /// Particles per chunk of the sort's parallel passes.

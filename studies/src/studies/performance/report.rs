@@ -5,6 +5,7 @@ use super::plan::{Family, Method};
 use super::reference as r;
 use crate::study::format::{fixed, sci};
 use crate::study::{Agreement, Claim, Section, Table};
+use flipmhd::simulation::Phase;
 
 /// The report of the findings.
 pub fn report(f: &Findings) -> Section {
@@ -162,8 +163,8 @@ fn reference_table(f: &Findings) -> Table {
 /// the pressure and the rest of the Lagrangean phase, which PPM shares), on n^2 cells.
 fn own_work(f: &Findings, n: usize, threads: usize) -> Option<String> {
     let p = f.phase_tables.iter().find(|p| p.method == Method::Flip && p.n == n && p.threads == threads)?;
-    let shared: f64 =
-        p.phases.iter().filter(|c| ["projection", "pressure", "lagrangean_rest"].contains(&c.key.as_str())).map(|c| c.per_step_s).sum();
+    let shared_keys = [Phase::Projection, Phase::Pressure, Phase::Lagrangean].map(Phase::key);
+    let shared: f64 = p.phases.iter().filter(|c| shared_keys.contains(&c.key.as_str())).map(|c| c.per_step_s).sum();
     let own = p.step_s - shared;
     let particles = f.row(Family::Scaling, Method::Flip, n, threads)?.particles as f64;
     Some(format!(
