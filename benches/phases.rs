@@ -12,7 +12,7 @@
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, SamplingMode};
 use flipmhd::diagnostics::{enstrophy, grid_totals, Diagnostics};
-use flipmhd::lagrangean::pressure::PressureSystem;
+use flipmhd::lagrangean::pressure::{PressureSolve, PressureSystem};
 use flipmhd::lagrangean::{LagrangeanPhase, StepParams};
 use flipmhd::mesh::{centroid, Geometry, Mesh};
 use flipmhd::projection::Projection;
@@ -140,15 +140,16 @@ fn pressure_inputs(f: &Fixture) -> PressureInputs {
     PressureInputs { stiffness, ptot, predictor }
 }
 
-/// The pressure solve: assembly, numeric factorisation and solve, as every step does it
-/// (`solve`), and its three parts apart.
+/// The pressure solve as a step does it (`solve`: the same matrix every time here, so after the
+/// first it iterates once on its own factor), its parts apart (assembly, numeric
+/// factorisation, triangular solves), and the preconditioned iteration on a nearby factor.
 fn pressure(c: &mut Criterion) {
     let mut group = c.benchmark_group("pressure");
     for n in SIZES {
         configure(&mut group, n);
         let f = fixture(n);
         let inputs = pressure_inputs(&f);
-        let mut sys = PressureSystem::new(f.mesh.topo.clone());
+        let mut sys = PressureSystem::new(f.mesh.topo.clone(), PressureSolve::Reuse);
         let mut pstar = vec![0.0; f.mesh.ncells()];
         for threads in THREADS {
             let pool = pool(threads);
@@ -169,6 +170,20 @@ fn pressure(c: &mut Criterion) {
             group.bench_function(BenchmarkId::new(format!("substitute/{threads}t"), n), |bench| {
                 pool.install(|| bench.iter(|| sys.substitute(&f.geom, stiffness, &inputs.ptot, &inputs.predictor, &mut pstar)))
             });
+            // The step's usual path: the factor is of an earlier matrix (here one whose K' is 1%
+            // larger), which preconditions conjugate gradients on the current one.
+            let earlier: Vec<f64> = stiffness.iter().map(|k| 1.01 * k).collect();
+            sys.assemble(&f.geom, f.dt, &earlier, vmass);
+            sys.factorize().expect("positive definite");
+            sys.assemble(&f.geom, f.dt, stiffness, vmass);
+            group.bench_function(BenchmarkId::new(format!("iterate/{threads}t"), n), |bench| {
+                pool.install(|| {
+                    bench.iter(|| {
+                        sys.right_hand_side(&f.geom, stiffness, &inputs.ptot, &inputs.predictor);
+                        sys.iterate(&mut pstar)
+                    })
+                })
+            });
         }
     }
     group.finish();
@@ -184,7 +199,7 @@ fn lagrangean(c: &mut Criterion) {
         let physics = &f.settings.physics;
         let (mut lag_mesh, mut lag_geom, mut lag) = (f.mesh.clone(), f.geom.clone(), f.grid.clone());
         for (name, theta) in [("phase", 1.0), ("rest", 0.0)] {
-            let mut phase = LagrangeanPhase::new(f.mesh.topo.clone(), physics, theta);
+            let mut phase = LagrangeanPhase::new(f.mesh.topo.clone(), physics, theta, PressureSolve::Reuse);
             let params = StepParams { dt: f.dt, theta };
             for threads in THREADS {
                 let pool = pool(threads);

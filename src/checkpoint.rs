@@ -24,7 +24,7 @@ use std::io;
 use std::path::Path;
 
 /// Version of the file layout and of the sections' contents; a change of either is a new one.
-pub const FORMAT_VERSION: u32 = 1;
+pub const FORMAT_VERSION: u32 = 2;
 
 /// The first bytes of every checkpoint file.
 pub const MAGIC: &[u8; 8] = b"FMHDCKPT";

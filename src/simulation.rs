@@ -125,7 +125,8 @@ pub enum Ended {
 
 /// The core's state between steps in a checkpoint ([`Simulation::checkpoint`]): what the next
 /// step and the outputs read besides the back end. The geometry, the projection operator and
-/// the Lagrangean phase's arrays are rebuilt from the mesh; they carry nothing between steps.
+/// the Lagrangean phase's arrays are rebuilt from the mesh; of them only the implicit pressure
+/// system carries something between steps (the matrix its preconditioner is the factor of).
 #[derive(serde::Serialize, serde::Deserialize)]
 struct Saved {
     step: usize,
@@ -145,6 +146,8 @@ struct Saved {
     next_every: f64,
     snapshot_index: usize,
     poisson_solves: usize,
+    /// The implicit pressure system's preconditioning matrix and counts.
+    pressure: Option<crate::lagrangean::pressure::SavedSystem>,
     /// The mesh's vertices where it moves with the fluid (Lagrangean motion).
     moved_mesh: Option<[Vec<f64>; 2]>,
     grid: GridState,
@@ -218,6 +221,8 @@ pub struct State<'a> {
     pub az: &'a [f64],
     /// Solves of the projection so far.
     pub poisson_solves: usize,
+    /// Solves, factorisations and iterations of the implicit pressure so far.
+    pub pressure_solves: Option<crate::lagrangean::pressure::SolveCounts>,
     /// Snapshots taken so far (during [`Event::Snapshot`]: the index of this one).
     pub snapshot: usize,
     /// Wall time per phase of the step, where [`Simulation::time_phases`] turned it on.
@@ -266,7 +271,7 @@ impl Simulation {
             None
         };
         let grid = GridState::new(mesh.ncells(), mesh.nvertices());
-        let phase = LagrangeanPhase::new(mesh.topo.clone(), physics, settings.method.theta);
+        let phase = LagrangeanPhase::new(mesh.topo.clone(), physics, settings.method.theta, settings.method.pressure_solve);
         let mut columns: Vec<String> = HISTORY_COLUMNS.iter().map(|s| s.to_string()).collect();
         columns.extend(scene.history_columns().iter().map(|s| s.to_string()));
         let diagnostics = Diagnostics::new(&mesh, settings.phi_dirichlet);
@@ -341,6 +346,7 @@ impl Simulation {
             flux_scale: self.flux_scale,
             az: &self.az,
             poisson_solves: self.projection.as_ref().map_or(0, |p| p.solves),
+            pressure_solves: self.phase.pressure_counts(),
             snapshot: self.snapshot_index,
             phases: &self.clock,
         }
@@ -441,6 +447,7 @@ impl Simulation {
             next_every: self.next_every,
             snapshot_index: self.snapshot_index,
             poisson_solves: self.projection.as_ref().map_or(0, |p| p.solves),
+            pressure: self.phase.save_pressure(),
             moved_mesh: (self.settings.motion == Motion::Lagrangean && self.step > 0).then(|| [self.mesh.x.clone(), self.mesh.y.clone()]),
             grid: self.grid.clone(),
             initial: self.initial.clone(),
@@ -492,6 +499,7 @@ impl Simulation {
         if let Some(p) = self.projection.as_mut() {
             p.solves = s.poisson_solves;
         }
+        self.phase.restore_pressure(s.pressure.as_ref()).map_err(misfit)?;
         self.step = s.step;
         self.t = s.t;
         self.history.rows = s.rows;

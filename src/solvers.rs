@@ -143,6 +143,9 @@ pub struct SparseCholesky {
     factor_stack: MemBuffer,
     solve_stack: MemBuffer,
     factored: bool,
+    /// Values of A at the last numeric factorisation: the matrix the factor is of.
+    factored_values: Vec<f64>,
+    cg_stack: MemBuffer,
 }
 
 /// Size of a Cholesky factor: entries of L (diagonal included), the multiply-subtract
@@ -187,7 +190,13 @@ impl SparseCholesky {
         let factor_stack = MemBuffer::new(symbolic.factorize_numeric_llt_scratch::<f64>(Par::Seq, Default::default()));
         let solve_stack = MemBuffer::new(symbolic.solve_in_place_scratch::<f64>(1, Par::Seq));
         let values = vec![0.0; pattern.nnz()];
-        SparseCholesky { pattern, symbolic, values, factor, factor_stack, solve_stack, factored: false }
+        let cg_stack = {
+            let op = MatrixOperator { pattern: &pattern, values: &values };
+            let precond = FactorPreconditioner { llt: LltRef::new(&symbolic, &factor), symbolic: &symbolic };
+            MemBuffer::new(conjugate_gradient_scratch(&precond, &op, 1, Par::Seq))
+        };
+        let factored_values = values.clone();
+        SparseCholesky { pattern, symbolic, values, factor, factor_stack, solve_stack, factored: false, factored_values, cg_stack }
     }
 
     /// Entries, operations and supernodes of the factor.
@@ -239,7 +248,58 @@ impl SparseCholesky {
             Default::default(),
         );
         self.factored = r.is_ok();
+        if self.factored {
+            self.factored_values.copy_from_slice(&self.values);
+        }
         r.map(|_| ()).map_err(|_| NotPositiveDefinite)
+    }
+
+    /// The values of A that the current factor is of (`None` before a factorisation).
+    pub fn factored_values(&self) -> Option<&[f64]> {
+        self.factored.then_some(&self.factored_values[..])
+    }
+
+    /// Factorise the given values of A (as [`Self::factored_values`] returned them), which
+    /// become the current values: the same factor, bit for bit, as when they were first factorised.
+    pub fn factorize_values(&mut self, values: &[f64]) -> Result<(), NotPositiveDefinite> {
+        self.values.copy_from_slice(values);
+        self.factorize()
+    }
+
+    /// Solve A x = b for the current values of A by conjugate gradients (faer's) preconditioned
+    /// with the last factorisation, of earlier values, from x = 0 until ||b - A x|| <= tol ||b||
+    /// or `max_iter` iterations. Sequential, so the bits do not depend on the thread count.
+    pub fn solve_preconditioned(&mut self, b: &[f64], x: &mut [f64], tol: f64, max_iter: usize) -> CgReport {
+        assert!(self.factored, "preconditioned solve before a factorisation");
+        let n = b.len();
+        let op = MatrixOperator { pattern: &self.pattern, values: &self.values };
+        let precond = FactorPreconditioner { llt: LltRef::new(&self.symbolic, &self.factor), symbolic: &self.symbolic };
+        // From x = 0, but told "maybe non-zero": faer 0.24.4's conjugate gradients leave the
+        // residual uninitialised for `InitialGuessStatus::Zero` (one product A x more).
+        x.fill(0.0);
+        let params = CgParams {
+            initial_guess: InitialGuessStatus::MaybeNonZero,
+            abs_tolerance: 0.0,
+            rel_tolerance: tol,
+            max_iters: max_iter,
+            ..Default::default()
+        };
+        let mut iterations = 0;
+        let result = faer::matrix_free::conjugate_gradient::conjugate_gradient(
+            MatMut::from_column_major_slice_mut(x, n, 1),
+            &precond,
+            &op,
+            MatRef::from_column_major_slice(b, n, 1),
+            params,
+            |_| iterations += 1,
+            Par::Seq,
+            MemStack::new(&mut self.cg_stack),
+        );
+        match result {
+            Ok(info) => CgReport { iterations: info.iter_count, relative_residual: info.rel_residual, converged: true },
+            Err(CgError::NoConvergence { rel_residual, .. }) => CgReport { iterations, relative_residual: rel_residual, converged: false },
+            Err(_) => CgReport { iterations, relative_residual: f64::NAN, converged: false },
+        }
     }
 
     /// Solve in place with the current factorisation (sequential: faer's parallel triangular
@@ -257,6 +317,64 @@ impl SparseCholesky {
         self.pattern.apply(&self.values, x, y);
     }
 }
+
+/// y = A x for the stored values of a [`SparseCholesky`], as faer's operator.
+#[derive(Debug)]
+struct MatrixOperator<'a> {
+    pattern: &'a Pattern,
+    values: &'a [f64],
+}
+
+impl LinOp<f64> for MatrixOperator<'_> {
+    fn apply_scratch(&self, _rhs_ncols: usize, _par: Par) -> StackReq {
+        StackReq::EMPTY
+    }
+    fn nrows(&self) -> usize {
+        self.pattern.dim()
+    }
+    fn ncols(&self) -> usize {
+        self.pattern.dim()
+    }
+    fn apply(&self, out: MatMut<'_, f64>, rhs: MatRef<'_, f64>, _par: Par, _stack: &mut MemStack) {
+        self.pattern.apply(self.values, column(rhs), column_mut(out));
+    }
+    fn conj_apply(&self, out: MatMut<'_, f64>, rhs: MatRef<'_, f64>, par: Par, stack: &mut MemStack) {
+        self.apply(out, rhs, par, stack);
+    }
+}
+
+/// z = (L L^T)^-1 r with a Cholesky factor (of a nearby matrix), as faer's preconditioner.
+struct FactorPreconditioner<'a> {
+    llt: LltRef<'a, usize, f64>,
+    symbolic: &'a SymbolicCholesky<usize>,
+}
+
+impl std::fmt::Debug for FactorPreconditioner<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("FactorPreconditioner").field("n", &self.symbolic.nrows()).finish()
+    }
+}
+
+impl LinOp<f64> for FactorPreconditioner<'_> {
+    fn apply_scratch(&self, rhs_ncols: usize, par: Par) -> StackReq {
+        self.symbolic.solve_in_place_scratch::<f64>(rhs_ncols, par)
+    }
+    fn nrows(&self) -> usize {
+        self.symbolic.nrows()
+    }
+    fn ncols(&self) -> usize {
+        self.symbolic.nrows()
+    }
+    fn apply(&self, mut out: MatMut<'_, f64>, rhs: MatRef<'_, f64>, par: Par, stack: &mut MemStack) {
+        out.copy_from(rhs);
+        self.llt.solve_in_place_with_conj(Conj::No, out, par, stack);
+    }
+    fn conj_apply(&self, out: MatMut<'_, f64>, rhs: MatRef<'_, f64>, par: Par, stack: &mut MemStack) {
+        self.apply(out, rhs, par, stack);
+    }
+}
+
+impl Precond<f64> for FactorPreconditioner<'_> {}
 
 /// Result of a conjugate-gradient solve.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -494,6 +612,39 @@ mod tests {
             }
         }
         s
+    }
+
+    #[test]
+    fn the_factor_of_a_nearby_matrix_preconditions_to_round_off_in_a_few_iterations() {
+        let (nx, ny) = (40, 30);
+        let order = grid_dissection([nx, ny], [false, true]);
+        let mut s = grid_system(nx, ny, Some(&order));
+        s.factorize().unwrap();
+        let earlier = s.factored_values().unwrap().to_vec();
+        // The matrix a step later: every value moved by up to 1% (as K', dt and M do).
+        for (k, v) in s.values.iter_mut().enumerate() {
+            *v *= 1.0 + 0.01 * ((k as f64) * 0.61).sin();
+        }
+        let x: Vec<f64> = (0..nx * ny).map(|i| (i as f64 * 0.37).sin()).collect();
+        let mut b = vec![0.0; nx * ny];
+        s.apply(&x, &mut b);
+        let mut y = vec![0.0; nx * ny];
+        let tol = 32.0 * f64::EPSILON;
+        let report = s.solve_preconditioned(&b, &mut y, tol, 20);
+        // The preconditioned matrix has its spectrum within 1% of 1: each iteration gains at
+        // least a factor ~ 0.01 / 2, so round-off is reached in well under 10.
+        assert!(report.converged && report.relative_residual <= tol && report.iterations <= 8, "{report:?}");
+        let err = x.iter().zip(&y).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+        assert!(err < 1e-12, "error {err:e}");
+        // The factor is still that of the earlier values; factorising them again gives it bit
+        // for bit, and so the same iterates (what a resumed run relies on).
+        assert_eq!(s.factored_values().unwrap(), &earlier[..]);
+        let current = s.values.clone();
+        s.factorize_values(&earlier).unwrap();
+        s.values.copy_from_slice(&current);
+        let mut resumed = vec![0.0; nx * ny];
+        assert_eq!(s.solve_preconditioned(&b, &mut resumed, tol, 20), report);
+        assert_eq!(resumed, y);
     }
 
     #[test]

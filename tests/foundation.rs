@@ -242,3 +242,40 @@ fn acoustic_damping_is_the_discrete_map_of_the_theta_scheme() {
         }
     }
 }
+
+/// The implicit pressure solved by conjugate gradients on an earlier step's factor gives the
+/// direct solve's run to round-off. On the magnetic Rayleigh-Taylor problem (FLIP, smooth) it
+/// refactorises at most one solve in ten; on the Brio-Wu shock tube (PPM), where the matrix
+/// changes too fast for the iteration, it falls back to direct solves and wastes at most a
+/// quarter of an iteration a solve (an iteration costs a quarter of a factorisation at 256^2).
+#[test]
+fn the_reused_pressure_factor_gives_the_direct_solves_run_to_round_off() {
+    for (scene, sets, factorisations, iterations) in [
+        ("rt.toml", vec!["scene.t_end=2.0", "method.kind=\"flip\""], 0.1, 5.0),
+        ("brio_wu.toml", vec!["method.kind=\"ppm\"", "mesh.nx=200"], 1.0, 0.25),
+    ] {
+        let mut runs = Vec::new();
+        for how in ["reuse", "direct"] {
+            let mut s = sets.clone();
+            let key = format!("method.pressure_solve=\"{how}\"");
+            s.extend([key.as_str(), "output.snapshots=[]"]);
+            let mut sim = simulation(&scene_file(scene), &s);
+            run(&mut sim);
+            runs.push(sim);
+        }
+        let (reuse, direct) = (runs[0].state(), runs[1].state());
+        let (r, d) = (reuse.pressure_solves.unwrap(), direct.pressure_solves.unwrap());
+        assert_eq!(d.factorisations, d.solves, "{scene}");
+        assert_eq!(r.solves, d.solves, "{scene}");
+        assert!((r.factorisations as f64) <= factorisations * r.solves as f64, "{scene}: {r:?}");
+        assert!((r.iterations as f64) <= iterations * r.solves as f64, "{scene}: {r:?}");
+        // Each energy against the total's scale: Rayleigh-Taylor's kinetic energy is the small
+        // residue of the hydrostatic balance, so its own round-off is that of the pressures.
+        let total = direct.history.column("e_tot").unwrap().iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        for col in ["e_kin", "e_int", "e_mag", "e_tot"] {
+            let (a, b) = (reuse.history.column(col).unwrap(), direct.history.column(col).unwrap());
+            let diff = a.iter().zip(&b).fold(0.0f64, |m, (x, y)| m.max((x - y).abs()));
+            assert!(diff <= 1e-12 * total, "{scene} {col}: differs by {diff:e} of a total {total:e}");
+        }
+    }
+}

@@ -28,7 +28,7 @@ use crate::mesh::{Geometry, Mesh, Topology};
 use crate::physics::Physics;
 use crate::state::{GridState, Vec3Field};
 use magnetic::{faraday_cell, Resistive};
-use pressure::PressureSystem;
+use pressure::{PressureSolve, PressureSystem, SavedSystem, SolveCounts};
 use rayon::prelude::*;
 use std::sync::Arc;
 use std::time::{Duration, Instant};
@@ -60,12 +60,12 @@ pub struct LagrangeanPhase {
 }
 
 impl LagrangeanPhase {
-    pub fn new(topo: Arc<Topology>, physics: &Physics, theta: f64) -> LagrangeanPhase {
+    pub fn new(topo: Arc<Topology>, physics: &Physics, theta: f64, solve: PressureSolve) -> LagrangeanPhase {
         let nc = topo.ncells();
         let nv = topo.nvertices();
         let implicit = theta > 0.0 || physics.lambda.is_some();
         LagrangeanPhase {
-            pressure: implicit.then(|| PressureSystem::new(topo.clone())),
+            pressure: implicit.then(|| PressureSystem::new(topo.clone(), solve)),
             resistive: physics.eta.map(|_| Resistive::new(nc, nv)),
             ptot: vec![0.0; nc],
             stiffness: vec![0.0; nc],
@@ -88,6 +88,25 @@ impl LagrangeanPhase {
     /// Wall time of the last phase's implicit pressure solve (zero without one).
     pub fn pressure_time(&self) -> Duration {
         self.pressure_time
+    }
+
+    /// How the implicit pressure has been solved so far (`None` when it is explicit).
+    pub fn pressure_counts(&self) -> Option<SolveCounts> {
+        self.pressure.as_ref().map(PressureSystem::counts)
+    }
+
+    /// What a checkpoint keeps of the implicit pressure system.
+    pub fn save_pressure(&self) -> Option<SavedSystem> {
+        self.pressure.as_ref().map(PressureSystem::save)
+    }
+
+    /// Continue from [`Self::save_pressure`].
+    pub fn restore_pressure(&mut self, saved: Option<&SavedSystem>) -> Result<(), &'static str> {
+        match (self.pressure.as_mut(), saved) {
+            (Some(sys), Some(saved)) => sys.restore(saved),
+            (None, None) => Ok(()),
+            _ => Err("the implicit pressure"),
+        }
     }
 
     /// Advance `start` on `mesh` by one step into `lag` on the moved mesh `lag_mesh`.

@@ -8,9 +8,16 @@
 //! u^{n+1} gives the symmetric positive-definite cell system
 //!   (K'^-1 + dt D M^-1 D^T) p* = K'^-1 p^n - D (u^n + dt M^-1 f),
 //! so that the step is not limited by the sound or fast speed.
+//!
+//! The matrix changes little from step to step (the Eulerian mesh is fixed; dt, K' and M move
+//! with the flow), so it is not refactorised every step: conjugate gradients preconditioned
+//! with the factor of an earlier step's matrix solve it to round-off in a few iterations, and
+//! the matrix is refactorised when they take more than [`REFACTOR_AFTER`] iterations, and
+//! solved directly for a while where even a factor one step old is not close enough ([`Plan`]).
 
 use crate::mesh::{Geometry, Topology};
-use crate::solvers::{grid_dissection, FactorSize, NotPositiveDefinite, Pattern, SparseCholesky};
+pub use crate::scene::file::PressureSolve;
+use crate::solvers::{grid_dissection, CgReport, FactorSize, NotPositiveDefinite, Pattern, SparseCholesky};
 use crate::state::Vec3Field;
 use std::sync::Arc;
 
@@ -21,21 +28,86 @@ pub struct PressureSystem {
     diagonal: Vec<usize>,
     solver: SparseCholesky,
     rhs: Vec<f64>,
+    how: PressureSolve,
+    plan: Plan,
+    counts: SolveCounts,
 }
 
 const NONE: usize = usize::MAX;
 
+/// Relative residual ||b - A p*|| / ||b|| at which the preconditioned iteration stops: that of
+/// the direct solve is 1e-16 to 1e-15 here, and 32 eps keeps the increments below the
+/// pressures' last digits.
+pub const TOLERANCE: f64 = 32.0 * f64::EPSILON;
+
+/// A solve that needs more iterations than this makes the next one refactorise. An iteration
+/// (two triangular solves with the factor and a product with the matrix) costs about a
+/// quarter of a numeric factorisation and its solves at 256^2 cells and a seventh at 1024^2
+/// (`cargo bench --bench phases -- pressure`, one thread: factorisation 55 ms and 1.74 s,
+/// triangular solves 16 ms and 296 ms). Step after step the iteration reaches [`TOLERANCE`] in
+/// 3 iterations, and in 4 once the factor is a few steps old (field loop, Rayleigh-Taylor).
+pub const REFACTOR_AFTER: usize = 4;
+
+/// A solve that has not converged after this many iterations refactorises at once.
+pub const MAX_ITERATIONS: usize = 8;
+
+/// How the pressure system has been solved so far.
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct SolveCounts {
+    pub solves: usize,
+    pub factorisations: usize,
+    pub iterations: usize,
+}
+
+/// Longest run of direct solves after the iteration has failed on a fresh factor.
+pub const MAX_BACKOFF: usize = 64;
+
+/// When the next solves refactorise. Where the matrix changes too fast for a factor one step
+/// old (a shock), the iteration is not tried again for 1, 2, 4, ... [`MAX_BACKOFF`] solves.
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Plan {
+    /// Solves since the last factorisation.
+    pub age: usize,
+    /// Direct solves to come before the iteration is tried again.
+    pub direct: usize,
+    /// The length of the last such run.
+    pub backoff: usize,
+}
+
+impl Plan {
+    /// After an iteration that took `iterations` (or did not converge).
+    fn iterated(&mut self, iterations: usize, converged: bool) {
+        if converged && iterations <= REFACTOR_AFTER {
+            self.backoff = 0;
+        } else if self.age == 1 || !converged {
+            self.backoff = (2 * self.backoff).clamp(1, MAX_BACKOFF);
+            self.direct = self.backoff;
+        } else {
+            self.direct = 1;
+        }
+    }
+}
+
+/// What a checkpoint keeps of the system between steps: the matrix whose factor preconditions
+/// the next solve, and the plan of the next solves.
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct SavedSystem {
+    pub factored: Option<Vec<f64>>,
+    pub plan: Plan,
+    pub counts: SolveCounts,
+}
+
 impl PressureSystem {
     /// The system eliminated in the nested-dissection order of the cell grid: its factorisation
     /// is 18-25% faster than in faer's minimum-degree order at 256^2 and 1024^2 (notes/pressure.md).
-    pub fn new(topo: Arc<Topology>) -> PressureSystem {
+    pub fn new(topo: Arc<Topology>, how: PressureSolve) -> PressureSystem {
         let axes = &topo.axes;
         let order = grid_dissection([axes[0].cells, axes[1].cells], [axes[0].periodic, axes[1].periodic]);
-        PressureSystem::with_order(topo, Some(&order))
+        PressureSystem::with_order(topo, how, Some(&order))
     }
 
     /// The system with a given elimination order of the cells (faer's minimum degree for `None`).
-    pub fn with_order(topo: Arc<Topology>, order: Option<&[usize]>) -> PressureSystem {
+    pub fn with_order(topo: Arc<Topology>, how: PressureSolve, order: Option<&[usize]>) -> PressureSystem {
         let nc = topo.ncells();
         let mut entries = Vec::new();
         for inc in &topo.vertex_cells {
@@ -62,7 +134,39 @@ impl PressureSystem {
             })
             .collect();
         let diagonal = (0..nc).map(|c| pattern.position(c, c)).collect();
-        PressureSystem { solver: SparseCholesky::with_order(pattern, order), element, diagonal, rhs: vec![0.0; nc], topo }
+        PressureSystem {
+            solver: SparseCholesky::with_order(pattern, order),
+            element,
+            diagonal,
+            rhs: vec![0.0; nc],
+            how,
+            plan: Plan::default(),
+            counts: SolveCounts::default(),
+            topo,
+        }
+    }
+
+    /// Solves, factorisations and preconditioned iterations so far.
+    pub fn counts(&self) -> SolveCounts {
+        self.counts
+    }
+
+    /// The state a resumed run needs for the same bits.
+    pub fn save(&self) -> SavedSystem {
+        SavedSystem { factored: self.solver.factored_values().map(<[f64]>::to_vec), plan: self.plan, counts: self.counts }
+    }
+
+    /// Continue from [`Self::save`]: the same factor, bit for bit.
+    pub fn restore(&mut self, saved: &SavedSystem) -> Result<(), &'static str> {
+        if let Some(values) = &saved.factored {
+            if values.len() != self.solver.values.len() {
+                return Err("the pressure system");
+            }
+            self.solver.factorize_values(values).map_err(|_| "the saved pressure matrix")?;
+        }
+        self.plan = saved.plan;
+        self.counts = saved.counts;
+        Ok(())
     }
 
     /// Size of the factor of the system.
@@ -84,9 +188,30 @@ impl PressureSystem {
         pstar: &mut [f64],
     ) -> Result<(), NotPositiveDefinite> {
         self.assemble(geom, dt, stiffness, vmass);
+        self.right_hand_side(geom, stiffness, p_old, predictor);
+        self.counts.solves += 1;
+        self.plan.age += 1;
+        if self.how == PressureSolve::Reuse && self.solver.factored_values().is_some() && self.plan.direct == 0 {
+            let report = self.iterate(pstar);
+            self.counts.iterations += report.iterations;
+            self.plan.iterated(report.iterations, report.converged);
+            if report.converged {
+                return Ok(());
+            }
+        }
         self.factorize()?;
-        self.substitute(geom, stiffness, p_old, predictor, pstar);
+        self.counts.factorisations += 1;
+        self.plan.age = 0;
+        self.plan.direct = self.plan.direct.saturating_sub(1);
+        self.solver.solve_in_place(&mut self.rhs);
+        pstar.copy_from_slice(&self.rhs);
         Ok(())
+    }
+
+    /// Conjugate gradients preconditioned with the last factor, for the assembled matrix and
+    /// right-hand side, into `pstar`.
+    pub fn iterate(&mut self, pstar: &mut [f64]) -> CgReport {
+        self.solver.solve_preconditioned(&self.rhs, pstar, TOLERANCE, MAX_ITERATIONS)
     }
 
     /// Numeric factorisation of the assembled matrix.
@@ -96,6 +221,13 @@ impl PressureSystem {
 
     /// p* from the factorised matrix: the right-hand side and the triangular solves.
     pub fn substitute(&mut self, geom: &Geometry, stiffness: &[f64], p_old: &[f64], predictor: &Vec3Field, pstar: &mut [f64]) {
+        self.right_hand_side(geom, stiffness, p_old, predictor);
+        self.solver.solve_in_place(&mut self.rhs);
+        pstar.copy_from_slice(&self.rhs);
+    }
+
+    /// The right-hand side K'^-1 p^n - D w.
+    pub fn right_hand_side(&mut self, geom: &Geometry, stiffness: &[f64], p_old: &[f64], predictor: &Vec3Field) {
         let topo = &self.topo;
         for c in 0..topo.ncells() {
             let a = &geom.corner[c];
@@ -106,8 +238,6 @@ impl PressureSystem {
             }
             self.rhs[c] = p_old[c] / stiffness[c] - div;
         }
-        self.solver.solve_in_place(&mut self.rhs);
-        pstar.copy_from_slice(&self.rhs);
     }
 
     /// The matrix K'^-1 + dt D M^-1 D^T of the current geometry and stiffness.
@@ -139,5 +269,33 @@ impl PressureSystem {
                 }
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_plan_backs_off_where_a_fresh_factor_is_not_close_enough_and_returns_where_it_is() {
+        let mut plan = Plan { age: 1, ..Plan::default() };
+        // A fresh factor that needs too many iterations: 1, 2, 4 direct solves, doubling.
+        for expected in [1, 2, 4] {
+            plan.iterated(REFACTOR_AFTER + 1, true);
+            assert_eq!(plan.direct, expected);
+            plan.direct = 0;
+        }
+        // No convergence doubles it too, up to the cap.
+        for _ in 0..10 {
+            plan.iterated(MAX_ITERATIONS, false);
+            plan.direct = 0;
+        }
+        assert_eq!(plan.backoff, MAX_BACKOFF);
+        // A cheap iteration ends the back-off; an old factor that has drifted is refactorised once.
+        plan.iterated(REFACTOR_AFTER, true);
+        assert_eq!((plan.direct, plan.backoff), (0, 0));
+        plan.age = 7;
+        plan.iterated(REFACTOR_AFTER + 1, true);
+        assert_eq!((plan.direct, plan.backoff), (1, 0));
     }
 }

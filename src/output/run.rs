@@ -302,6 +302,11 @@ pub fn summary(sim: &State, status: &Status) -> Value {
         m.insert("dt_over_tension_limit".into(), json!(dt > sim.stats.tension_dt_limit));
     }
     m.insert("poisson_solves".into(), json!(sim.poisson_solves));
+    if let Some(c) = sim.pressure_solves {
+        m.insert("pressure_solves".into(), json!(c.solves));
+        m.insert("pressure_factorisations".into(), json!(c.factorisations));
+        m.insert("pressure_iterations".into(), json!(c.iterations));
+    }
     for (k, v) in sim.backend.counters() {
         m.insert(k.into(), json!(v));
     }

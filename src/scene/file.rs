@@ -76,6 +76,18 @@ pub enum Motion {
     Lagrangean,
 }
 
+/// How the implicit pressure system is solved each step (`method.pressure_solve`).
+#[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "lowercase")]
+pub enum PressureSolve {
+    /// Conjugate gradients preconditioned with an earlier step's factor, refactorised when
+    /// they need more than a few iterations.
+    #[default]
+    Reuse,
+    /// A numeric factorisation every step.
+    Direct,
+}
+
 /// Direction name used by `mesh.phi_dirichlet`.
 #[derive(Clone, Copy, Debug, Deserialize, Serialize, PartialEq, Eq)]
 #[serde(rename_all = "lowercase")]
@@ -116,6 +128,7 @@ pub struct MethodTable {
     pub theta: Option<f64>,
     /// Courant number of the explicit Alfven (tension) limit.
     pub alfven_courant: Option<f64>,
+    pub pressure_solve: Option<PressureSolve>,
     /// The back end's own keys.
     #[serde(flatten)]
     pub backend: toml::Table,

@@ -155,6 +155,7 @@ pub struct MethodSettings {
     pub dt: Option<f64>,
     pub theta: f64,
     pub alfven_courant: f64,
+    pub pressure_solve: file::PressureSolve,
     /// The back end's own `[method]` keys: as the scene gives them, and once the back end is
     /// built ([`crate::backend::Methods::backend`]) as it resolved them, every default
     /// written out.
@@ -235,6 +236,7 @@ impl Settings {
                 dt: m.dt,
                 theta: Some(m.theta),
                 alfven_courant: Some(m.alfven_courant),
+                pressure_solve: Some(m.pressure_solve),
                 backend: m.keys.clone(),
             },
             physics: file::PhysicsTable {
@@ -302,6 +304,7 @@ pub fn resolve(file: &SceneFile) -> Result<Resolved, InputError> {
         dt: mt.dt,
         theta: mt.theta.unwrap_or(1.0),
         alfven_courant: mt.alfven_courant.unwrap_or(0.5),
+        pressure_solve: mt.pressure_solve.unwrap_or_default(),
         keys: mt.backend.clone(),
     };
     check(method.courant > 0.0 && method.courant.is_finite(), || format!("method.courant = {} must be positive", method.courant))?;

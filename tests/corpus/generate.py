@@ -169,7 +169,7 @@ def with_section(data, k, new):
 
 def checkpoint_mutations(base, rng):
     out = [("empty", b""), ("text", b"[scene]\ngenerator = \"uniform\"\n"), ("magic", b"FMHDCKPX" + base[8:])]
-    for v, tag in [(0, "version-0"), (2, "version-2"), (0xFFFFFFFF, "version-max")]:
+    for v, tag in [(0, "version-0"), (1, "version-1"), (3, "version-3"), (0xFFFFFFFF, "version-max")]:
         out.append((tag, base[:8] + struct.pack("<I", v) + base[12:]))
     for n, tag in [(2, "sections-2"), (4, "sections-4")]:
         out.append((tag, base[:12] + struct.pack("<I", n) + base[16:]))
