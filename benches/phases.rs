@@ -180,7 +180,7 @@ fn pressure(c: &mut Criterion) {
                 pool.install(|| {
                     bench.iter(|| {
                         sys.right_hand_side(&f.geom, stiffness, &inputs.ptot, &inputs.predictor);
-                        sys.iterate(&mut pstar)
+                        sys.iterate(&inputs.ptot, &mut pstar)
                     })
                 })
             });

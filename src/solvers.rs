@@ -267,16 +267,15 @@ impl SparseCholesky {
     }
 
     /// Solve A x = b for the current values of A by conjugate gradients (faer's) preconditioned
-    /// with the last factorisation, of earlier values, from x = 0 until ||b - A x|| <= tol ||b||
-    /// or `max_iter` iterations. Sequential, so the bits do not depend on the thread count.
+    /// with the last factorisation, of earlier values, from the guess in `x` until
+    /// ||b - A x|| <= tol ||b|| or `max_iter` iterations. Sequential, so the bits do not depend
+    /// on the thread count. (Always a guess: faer 0.24.4's conjugate gradients leave their
+    /// residual uninitialised for `InitialGuessStatus::Zero`.)
     pub fn solve_preconditioned(&mut self, b: &[f64], x: &mut [f64], tol: f64, max_iter: usize) -> CgReport {
         assert!(self.factored, "preconditioned solve before a factorisation");
         let n = b.len();
         let op = MatrixOperator { pattern: &self.pattern, values: &self.values };
         let precond = FactorPreconditioner { llt: LltRef::new(&self.symbolic, &self.factor), symbolic: &self.symbolic };
-        // From x = 0, but told "maybe non-zero": faer 0.24.4's conjugate gradients leave the
-        // residual uninitialised for `InitialGuessStatus::Zero` (one product A x more).
-        x.fill(0.0);
         let params = CgParams {
             initial_guess: InitialGuessStatus::MaybeNonZero,
             abs_tolerance: 0.0,

@@ -192,7 +192,8 @@ impl PressureSystem {
         self.counts.solves += 1;
         self.plan.age += 1;
         if self.how == PressureSolve::Reuse && self.solver.factored_values().is_some() && self.plan.direct == 0 {
-            let report = self.iterate(pstar);
+            // From p^n: p* = p^n - K' D u^{n+1} differs from it by the step's compression.
+            let report = self.iterate(p_old, pstar);
             self.counts.iterations += report.iterations;
             self.plan.iterated(report.iterations, report.converged);
             if report.converged {
@@ -209,8 +210,9 @@ impl PressureSystem {
     }
 
     /// Conjugate gradients preconditioned with the last factor, for the assembled matrix and
-    /// right-hand side, into `pstar`.
-    pub fn iterate(&mut self, pstar: &mut [f64]) -> CgReport {
+    /// right-hand side, from `guess` into `pstar`.
+    pub fn iterate(&mut self, guess: &[f64], pstar: &mut [f64]) -> CgReport {
+        pstar.copy_from_slice(guess);
         self.solver.solve_preconditioned(&self.rhs, pstar, TOLERANCE, MAX_ITERATIONS)
     }
 

@@ -1,8 +1,10 @@
 //! One whole computation step (particles -> grid with the projection, the Lagrangean phase,
 //! grid -> particles, convection) for each back end at 64^2, 256^2 and 1024^2 cells, 9
 //! particles per cell for FLIP, on 1 and 2 threads. The scene is a uniform flow with an
-//! oblique in-plane field, so that every transfer and the implicit pressure solve do their
-//! full work. Throughput: particle-steps/s = 9 n^2 / (time per step).
+//! oblique in-plane field, so that every transfer does its full work, and the implicit pressure
+//! is solved directly (`method.pressure_solve = "direct"`: a numeric factorisation every step;
+//! in a uniform flow the default iteration would start at its answer, p* = p^n, and do none).
+//! Throughput: particle-steps/s = 9 n^2 / (time per step).
 //!
 //! `cargo bench -p flipmhd-studies --bench step`; a filter such as `-- 'step/flip/.*/256'`
 //! runs one size. The 1024^2 cases take about a minute each (criterion's 10 samples).
@@ -21,6 +23,8 @@ density = 1.0
 pressure = 1.0
 velocity = [0.7, 0.3, 0.0]
 field = [0.05, 0.02, 0.0]
+[method]
+pressure_solve = "direct"
 [output]
 every = 1e8
 snapshots = []

@@ -66,6 +66,8 @@ pub struct Row {
     pub commit: String,
     pub fingerprint: String,
     pub accuracy: Option<f64>,
+    /// The implicit pressure's solves, factorisations and iterations over the run.
+    pub pressure: Option<flipmhd::lagrangean::pressure::SolveCounts>,
     /// Particle-steps/s (FLIP) or cell-steps/s (PPM), and the same per thread.
     pub throughput: Est,
     pub throughput_per_thread: f64,
@@ -236,6 +238,7 @@ fn row(d: &Done<Case, CaseResult>) -> Row {
         commit: x.commit.clone(),
         fingerprint: x.fingerprint.clone(),
         accuracy: x.accuracy,
+        pressure: x.pressure,
         throughput,
         throughput_per_thread: throughput.value / x.threads as f64,
     }

@@ -12,8 +12,17 @@ pub const LOOP_T: f64 = 1.9;
 /// The whole-step scene of the benchmarks (`studies/benches/step.rs`): a uniform flow at
 /// (0.7, 0.3) with the oblique in-plane field (0.05, 0.02) in a periodic unit box, so that
 /// every transfer, the projection and the implicit pressure solve do their full work.
-const UNIFORM_SETS: [&str; 4] =
-    ["scene.params.velocity=[0.7, 0.3, 0.0]", "scene.params.field=[0.05, 0.02, 0.0]", "scene.t_end=1e9", "output.snapshots=[]"];
+///
+/// The uniform flow solves its implicit pressure directly (a numeric factorisation every step):
+/// there the default iteration would start at its answer (p* = p^n) and do no work, which
+/// would flatter the phase table; the moving flows (field loop, eddy, wave) iterate.
+const UNIFORM_SETS: [&str; 5] = [
+    "scene.params.velocity=[0.7, 0.3, 0.0]",
+    "scene.params.field=[0.05, 0.02, 0.0]",
+    "scene.t_end=1e9",
+    "output.snapshots=[]",
+    "method.pressure_solve=\"direct\"",
+];
 
 /// What a case measures.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Serialize, Deserialize)]

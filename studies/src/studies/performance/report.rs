@@ -27,6 +27,9 @@ pub fn report(f: &Findings) -> Section {
         ladder_table(f).markdown(),
         "\n".into(),
         reach_table(f).markdown(),
+        "\n## The implicit pressure: factorisations and iterations\n\n".into(),
+        pressure_text(),
+        pressure_table(f).markdown(),
         "\nFigures: `cost_per_step`, `throughput`, `speedup`, `phases_flip`, `phases_ppm`, `accuracy_field_loop`, \
          `accuracy_alfven_oblique` (PNG, SVG and the CSV of each). Tables: `cases.csv` (every case with its wall and CPU time, \
          load average at start and end, threads and commit), `phases.csv`, `targets.csv`.\n"
@@ -347,6 +350,25 @@ fn ladder_table(f: &Findings) -> Table {
                     format!("{} / {}", fixed(r.load_start, 2), fixed(r.load_end, 2)),
                 ]);
             }
+        }
+    }
+    t
+}
+
+fn pressure_text() -> String {
+    "The moving flows solve the implicit pressure by conjugate gradients preconditioned with the factor of an earlier step's \
+     matrix (`method.pressure_solve = \"reuse\"`, to a relative residual of 32 eps), refactorising when a solve needs more \
+     than 4 iterations; the uniform flow of the scaling cases solves it directly (a numeric factorisation every step), because \
+     there the iteration would start at its answer. Counts over each whole run (start and warm-up included):\n\n"
+        .into()
+}
+
+fn pressure_table(f: &Findings) -> Table {
+    let mut t = Table::new(["case", "solves", "numeric factorisations", "iterations", "iterations a solve"]);
+    for r in f.rows.iter().filter(|r| r.family != Family::Scaling) {
+        if let Some(c) = r.pressure {
+            let per = if c.solves > 0 { fixed(c.iterations as f64 / c.solves as f64, 2) } else { "-".into() };
+            t = t.row([r.id.clone(), c.solves.to_string(), c.factorisations.to_string(), c.iterations.to_string(), per]);
         }
     }
     t

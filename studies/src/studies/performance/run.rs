@@ -7,6 +7,7 @@ use super::plan::{Case, Family, LOOP_T};
 use crate::studies::work_precision::loop_energy;
 use crate::study::{simulation, StudyError};
 use flipmhd::error::InputError;
+use flipmhd::lagrangean::pressure::SolveCounts;
 use flipmhd::simulation::{Event, Phase, PhaseClock, Simulation, State};
 use serde::{Deserialize, Serialize};
 use std::hash::{Hash, Hasher};
@@ -60,6 +61,10 @@ pub struct CaseResult {
     /// Field loop: E_mag(t = 1.9) over the analytic loop energy. Oblique wave: the error norm
     /// after one period (metric `wave_error_rms`).
     pub accuracy: Option<f64>,
+    /// The implicit pressure's solves, numeric factorisations and iterations over the whole
+    /// run (start and warm-up step included).
+    #[serde(default)]
+    pub pressure: Option<SolveCounts>,
 }
 
 impl CaseResult {
@@ -165,6 +170,7 @@ fn timed(case: &Case) -> Result<CaseResult, StudyError> {
         fingerprint: fingerprint(&sim),
         t: state.t,
         accuracy: accuracy(case.family, &state),
+        pressure: state.pressure_solves,
     })
 }
 
