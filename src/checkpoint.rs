@@ -193,7 +193,8 @@ mod tests {
             assert!(!err.0.contains('\n'));
         }
         let mut b = bytes.clone();
-        b[8] = 2;
-        assert!(Checkpoint::from_bytes(&b).unwrap_err().0.contains("format version 2"));
+        b[8] = (FORMAT_VERSION + 1) as u8;
+        let other = format!("format version {}", FORMAT_VERSION + 1);
+        assert!(Checkpoint::from_bytes(&b).unwrap_err().0.contains(&other));
     }
 }
