@@ -84,7 +84,9 @@ fn parallelism(m: &Machine) -> String {
         format!(
             "the cases' own parallelism: a load average of at most {} on 2 cores, this study's threads included, leaves no \
              room for other work, so a ratio below 2 is the share of the step that runs on one thread (the pressure \
-             factorisation and the triangular solves are sequential)",
+             factorisation and the triangular solves are sequential). The 2 virtual CPUs do not always give twice the \
+             throughput of one: in repeated checks two single-threaded CPU-bound processes side by side each ran at between \
+             55% and 100% of their speed alone (session 5), so a speed-up is bounded by the host as well as by the code",
             fixed(m.load_max, 2)
         )
     } else {
@@ -254,7 +256,10 @@ fn scaling_text(f: &Findings) -> String {
         "Cost exponent p of the time per step ~ cells^p (least squares of ln t on ln cells, with its standard error): {}. \
          The start of FLIP's scaling cases (seeding, exact moments by LeastNorm, the first gather), 2 threads: {}. The speed-up \
          is the time per step on 1 thread over that on 2; 'bits' says whether the two runs' history and final grid are \
-         identical bit for bit.\n\n",
+         identical bit for bit. The standard errors are those of the steps within one run; between consecutive identical \
+         runs the time per step of a small case varied by up to about 25% on this machine (session 5: six interleaved \
+         1- and 2-thread process pairs a case gave speed-ups of 1.06-1.54 for the 64 x 32 FLIP field loop, 1.18-1.70 for \
+         FLIP and 0.67-1.31 for PPM at 64^2), so a small case's speed-up is known to no better than that.\n\n",
         fits.join("; "),
         starts.join(", ")
     )
