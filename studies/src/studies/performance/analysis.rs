@@ -66,8 +66,10 @@ pub struct Row {
     pub commit: String,
     pub fingerprint: String,
     pub accuracy: Option<f64>,
-    /// The implicit pressure's solves, factorisations and iterations over the run.
+    /// The implicit pressure's solves, factorisations and iterations over the run, and its
+    /// wall time per timed step.
     pub pressure: Option<flipmhd::lagrangean::pressure::SolveCounts>,
+    pub pressure_step_s: f64,
     /// Particle-steps/s (FLIP) or cell-steps/s (PPM), and the same per thread.
     pub throughput: Est,
     pub throughput_per_thread: f64,
@@ -239,6 +241,7 @@ fn row(d: &Done<Case, CaseResult>) -> Row {
         fingerprint: x.fingerprint.clone(),
         accuracy: x.accuracy,
         pressure: x.pressure,
+        pressure_step_s: x.phase(flipmhd::simulation::Phase::Pressure.key()) / x.steps.max(1) as f64,
         throughput,
         throughput_per_thread: throughput.value / x.threads as f64,
     }
@@ -339,7 +342,7 @@ fn eddy_ratios(f: &Findings) -> Vec<EddyRatio> {
 /// The error of a time-to-accuracy row: 1 - energy kept (field loop), the norm (wave).
 pub fn error_of(r: &Row) -> Option<f64> {
     let a = r.accuracy?;
-    Some(if r.family == Family::FieldLoop { 1.0 - a } else { a })
+    Some(if matches!(r.family, Family::FieldLoop | Family::FieldLoopDirect) { 1.0 - a } else { a })
 }
 
 fn reach_of(f: &Findings, family: Family, method: Method, level: f64, source: String) -> ReachAt {

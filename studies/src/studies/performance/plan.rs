@@ -33,6 +33,9 @@ pub enum Family {
     Scaling,
     /// The field loop on n x n/2 to t = 1.9: its wall time and the magnetic energy kept.
     FieldLoop,
+    /// The same with the implicit pressure solved directly every step (the solve before
+    /// session 5), run right after it: the before and after of the iteration.
+    FieldLoopDirect,
     /// The oblique linear Alfven wave on n x n/2 for one period (work-precision's set-up): its
     /// wall time and error norm.
     AlfvenOblique,
@@ -47,6 +50,7 @@ impl Family {
         match self {
             Family::Scaling => "scaling",
             Family::FieldLoop => "field_loop",
+            Family::FieldLoopDirect => "field_loop_direct",
             Family::AlfvenOblique => "alfven_oblique",
             Family::Eddy => "eddy",
             Family::EddyMoving => "eddy_moving",
@@ -57,7 +61,7 @@ impl Family {
     pub fn mesh(self, n: usize) -> (usize, usize) {
         match self {
             Family::Scaling | Family::Eddy | Family::EddyMoving => (n, n),
-            Family::FieldLoop | Family::AlfvenOblique => (n, n / 2),
+            Family::FieldLoop | Family::FieldLoopDirect | Family::AlfvenOblique => (n, n / 2),
         }
     }
 }
@@ -137,6 +141,11 @@ impl Case {
             Family::FieldLoop => {
                 CaseSpec::new(label, "field_loop.toml", &[format!("scene.t_end={LOOP_T:?}").as_str(), "output.snapshots=[]"])
             }
+            Family::FieldLoopDirect => CaseSpec::new(
+                label,
+                "field_loop.toml",
+                &[format!("scene.t_end={LOOP_T:?}").as_str(), "output.snapshots=[]", "method.pressure_solve=\"direct\""],
+            ),
             // A fixed number of steps, past the scene's one revolution if need be.
             Family::Eddy => CaseSpec::new(label, "eddy.toml", &["output.snapshots=[]", "scene.t_end=1e3"]),
             Family::EddyMoving => CaseSpec::new(label, "eddy_moving.toml", &["output.snapshots=[]", "scene.t_end=1e3"]),
@@ -186,6 +195,9 @@ pub fn plan(options: &Options) -> Vec<Case> {
         for &method in &methods {
             for &n in ladder {
                 cases.push(Case { family, method, n, threads: 2, steps: None, quick });
+                if family == Family::FieldLoop {
+                    cases.push(Case { family: Family::FieldLoopDirect, method, n, threads: 2, steps: None, quick });
+                }
             }
         }
     }

@@ -30,6 +30,10 @@ pub fn report(f: &Findings) -> Section {
         "\n## The implicit pressure: factorisations and iterations\n\n".into(),
         pressure_text(),
         pressure_table(f).markdown(),
+        "\nBefore and after: each field-loop case run again right after itself with the pressure solved directly every step \
+         (`field_loop_direct`, the solve before session 5), 2 threads; the energies kept agree to round-off.\n\n"
+            .into(),
+        before_after_table(f).markdown(),
         "\nFigures: `cost_per_step`, `throughput`, `speedup`, `phases_flip`, `phases_ppm`, `accuracy_field_loop`, \
          `accuracy_alfven_oblique` (PNG, SVG and the CSV of each). Tables: `cases.csv` (every case with its wall and CPU time, \
          load average at start and end, threads and commit), `phases.csv`, `targets.csv`.\n"
@@ -374,6 +378,38 @@ fn pressure_table(f: &Findings) -> Table {
         if let Some(c) = r.pressure {
             let per = if c.solves > 0 { fixed(c.iterations as f64 / c.solves as f64, 2) } else { "-".into() };
             t = t.row([r.id.clone(), c.solves.to_string(), c.factorisations.to_string(), c.iterations.to_string(), per]);
+        }
+    }
+    t
+}
+
+fn before_after_table(f: &Findings) -> Table {
+    let mut t = Table::new([
+        "method",
+        "mesh",
+        "wall, direct (s)",
+        "wall, iteration (s)",
+        "direct / iteration",
+        "pressure ms a step, direct",
+        "pressure ms a step, iteration",
+        "energy kept, direct",
+        "energy kept, iteration",
+    ]);
+    for m in [Method::Flip, Method::Ppm] {
+        for r in f.ladder(Family::FieldLoop, m, 2) {
+            let Some(d) = f.row(Family::FieldLoopDirect, m, r.n, 2) else { continue };
+            let kept = |x: &Row| x.accuracy.map_or("n/a".into(), |a| fixed(a, 6));
+            t = t.row([
+                m.key().to_uppercase(),
+                format!("{} x {}", r.n, r.n / 2),
+                fixed(d.total_wall_s, 3),
+                fixed(r.total_wall_s, 3),
+                fixed(d.total_wall_s / r.total_wall_s, 2),
+                ms(d.pressure_step_s),
+                ms(r.pressure_step_s),
+                kept(d),
+                kept(r),
+            ]);
         }
     }
     t

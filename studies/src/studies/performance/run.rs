@@ -215,7 +215,7 @@ fn fingerprint(sim: &Simulation) -> String {
 /// The accuracy measure of a time-to-accuracy case at its end.
 fn accuracy(family: Family, s: &State) -> Option<f64> {
     match family {
-        Family::FieldLoop if (s.t - LOOP_T).abs() < 1e-9 => {
+        Family::FieldLoop | Family::FieldLoopDirect if (s.t - LOOP_T).abs() < 1e-9 => {
             let b = &s.grid.b;
             let e: f64 = (0..b.len()).map(|c| 0.5 * (b.x[c].powi(2) + b.y[c].powi(2) + b.z[c].powi(2)) * s.geom.volume[c]).sum();
             Some(e / loop_energy())
