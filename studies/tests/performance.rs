@@ -123,10 +123,22 @@ fn performance_quick() {
     // Accuracy: the loop keeps a fraction of its energy; the wave's error is small.
     for r in &f.rows {
         match r.family {
-            Family::FieldLoop => assert!(r.accuracy.is_some_and(|a| a > 0.1 && a < 1.01), "{}: {:?}", r.id, r.accuracy),
+            Family::FieldLoop | Family::FieldLoopDirect => {
+                assert!(r.accuracy.is_some_and(|a| a > 0.1 && a < 1.01), "{}: {:?}", r.id, r.accuracy)
+            }
             Family::AlfvenOblique => assert!(r.accuracy.is_some_and(|a| a > 0.0 && a < 1e-6), "{}: {:?}", r.id, r.accuracy),
             _ => assert!(r.accuracy.is_none()),
         }
+    }
+    // Before and after: the direct solve factorises every step, the iteration almost never, and
+    // the two keep the same loop energy to round-off.
+    for r in f.rows.iter().filter(|r| r.family == Family::FieldLoop) {
+        let d = f.row(Family::FieldLoopDirect, r.method, r.n, 2).expect("the direct twin of every field-loop case");
+        let (pd, pr) = (d.pressure.expect("counts"), r.pressure.expect("counts"));
+        assert_eq!(pd.factorisations, pd.solves, "{}", d.id);
+        assert!(pr.factorisations * 10 <= pr.solves, "{}: {pr:?}", r.id);
+        let (a, b) = (r.accuracy.unwrap(), d.accuracy.unwrap());
+        assert!((a - b).abs() <= 1e-10 * b, "{}: energy kept {a} against {b} with the direct solve", r.id);
     }
     let fits = f.exponents.iter().filter(|e| e.fit.is_some()).count();
     assert_eq!(fits, 4, "FLIP and PPM on 1 and 2 threads");
