@@ -191,7 +191,8 @@ impl SparseCholesky {
         let solve_stack = MemBuffer::new(symbolic.solve_in_place_scratch::<f64>(1, Par::Seq));
         let values = vec![0.0; pattern.nnz()];
         let cg_stack = {
-            let op = MatrixOperator { pattern: &pattern, values: &values };
+            let product: &mut Apply<'_> = &mut |x, y| pattern.apply(&values, x, y);
+            let op = FnOperator { n: pattern.dim(), apply: Mutex::new(product) };
             let precond = FactorPreconditioner { llt: LltRef::new(&symbolic, &factor), symbolic: &symbolic };
             MemBuffer::new(conjugate_gradient_scratch(&precond, &op, 1, Par::Seq))
         };
@@ -274,31 +275,12 @@ impl SparseCholesky {
     pub fn solve_preconditioned(&mut self, b: &[f64], x: &mut [f64], tol: f64, max_iter: usize) -> CgReport {
         assert!(self.factored, "preconditioned solve before a factorisation");
         let n = b.len();
-        let op = MatrixOperator { pattern: &self.pattern, values: &self.values };
+        let (pattern, values) = (&self.pattern, &self.values);
+        let product: &mut Apply<'_> = &mut |x, y| pattern.apply(values, x, y);
+        let op = FnOperator { n, apply: Mutex::new(product) };
         let precond = FactorPreconditioner { llt: LltRef::new(&self.symbolic, &self.factor), symbolic: &self.symbolic };
-        let params = CgParams {
-            initial_guess: InitialGuessStatus::MaybeNonZero,
-            abs_tolerance: 0.0,
-            rel_tolerance: tol,
-            max_iters: max_iter,
-            ..Default::default()
-        };
-        let mut iterations = 0;
-        let result = faer::matrix_free::conjugate_gradient::conjugate_gradient(
-            MatMut::from_column_major_slice_mut(x, n, 1),
-            &precond,
-            &op,
-            MatRef::from_column_major_slice(b, n, 1),
-            params,
-            |_| iterations += 1,
-            Par::Seq,
-            MemStack::new(&mut self.cg_stack),
-        );
-        match result {
-            Ok(info) => CgReport { iterations: info.iter_count, relative_residual: info.rel_residual, converged: true },
-            Err(CgError::NoConvergence { rel_residual, .. }) => CgReport { iterations, relative_residual: rel_residual, converged: false },
-            Err(_) => CgReport { iterations, relative_residual: f64::NAN, converged: false },
-        }
+        faer_cg(&precond, &op, b, x, tol, max_iter, &mut self.cg_stack)
+            .unwrap_or_else(|iterations| CgReport { iterations, relative_residual: f64::NAN, converged: false })
     }
 
     /// Solve in place with the current factorisation (sequential: faer's parallel triangular
@@ -314,31 +296,6 @@ impl SparseCholesky {
     /// y = A x with the stored values (both triangles).
     pub fn apply(&self, x: &[f64], y: &mut [f64]) {
         self.pattern.apply(&self.values, x, y);
-    }
-}
-
-/// y = A x for the stored values of a [`SparseCholesky`], as faer's operator.
-#[derive(Debug)]
-struct MatrixOperator<'a> {
-    pattern: &'a Pattern,
-    values: &'a [f64],
-}
-
-impl LinOp<f64> for MatrixOperator<'_> {
-    fn apply_scratch(&self, _rhs_ncols: usize, _par: Par) -> StackReq {
-        StackReq::EMPTY
-    }
-    fn nrows(&self) -> usize {
-        self.pattern.dim()
-    }
-    fn ncols(&self) -> usize {
-        self.pattern.dim()
-    }
-    fn apply(&self, out: MatMut<'_, f64>, rhs: MatRef<'_, f64>, _par: Par, _stack: &mut MemStack) {
-        self.pattern.apply(self.values, column(rhs), column_mut(out));
-    }
-    fn conj_apply(&self, out: MatMut<'_, f64>, rhs: MatRef<'_, f64>, par: Par, stack: &mut MemStack) {
-        self.apply(out, rhs, par, stack);
     }
 }
 
@@ -469,6 +426,44 @@ impl LinOp<f64> for Jacobi<'_> {
 
 impl Precond<f64> for Jacobi<'_> {}
 
+/// faer's conjugate gradients from the guess in `x` to ||b - A x|| <= tol ||b|| or `max_iter`
+/// iterations (sequential): the report, or the iterations done before a breakdown (a search
+/// direction of zero curvature, or a preconditioner that is not definite).
+fn faer_cg(
+    precond: &impl Precond<f64>,
+    op: &impl LinOp<f64>,
+    b: &[f64],
+    x: &mut [f64],
+    tol: f64,
+    max_iter: usize,
+    stack: &mut MemBuffer,
+) -> Result<CgReport, usize> {
+    let n = b.len();
+    let params = CgParams {
+        initial_guess: InitialGuessStatus::MaybeNonZero,
+        abs_tolerance: 0.0,
+        rel_tolerance: tol,
+        max_iters: max_iter,
+        ..Default::default()
+    };
+    let mut iterations = 0;
+    let result = faer::matrix_free::conjugate_gradient::conjugate_gradient(
+        MatMut::from_column_major_slice_mut(x, n, 1),
+        precond,
+        op,
+        MatRef::from_column_major_slice(b, n, 1),
+        params,
+        |_| iterations += 1,
+        Par::Seq,
+        MemStack::new(stack),
+    );
+    match result {
+        Ok(info) => Ok(CgReport { iterations: info.iter_count, relative_residual: info.rel_residual, converged: true }),
+        Err(CgError::NoConvergence { rel_residual, .. }) => Ok(CgReport { iterations, relative_residual: rel_residual, converged: false }),
+        Err(_) => Err(iterations),
+    }
+}
+
 /// Jacobi-preconditioned conjugate gradients (faer's) for a symmetric positive (semi-)definite
 /// operator `apply(x, y)`: y = A x. `x` holds the initial guess and receives the solution.
 /// Consistent singular systems converge to a solution in the range of A when x starts there.
@@ -491,32 +486,11 @@ pub fn conjugate_gradient(
         s.stack = Some((n, MemBuffer::new(conjugate_gradient_scratch(&precond, &op, 1, Par::Seq))));
     }
     let stack = &mut s.stack.as_mut().expect("CG stack").1;
-    let params = CgParams {
-        initial_guess: InitialGuessStatus::MaybeNonZero,
-        abs_tolerance: 0.0,
-        rel_tolerance: tol,
-        max_iters: max_iter,
-        ..Default::default()
-    };
-    let mut iterations = 0;
-    let out = MatMut::from_column_major_slice_mut(x, n, 1);
-    let rhs = MatRef::from_column_major_slice(b, n, 1);
-    let result = faer::matrix_free::conjugate_gradient::conjugate_gradient(
-        out,
-        &precond,
-        &op,
-        rhs,
-        params,
-        |_| iterations += 1,
-        Par::Seq,
-        MemStack::new(stack),
-    );
-    match result {
-        Ok(info) => CgReport { iterations: info.iter_count, relative_residual: info.rel_residual, converged: true },
-        Err(CgError::NoConvergence { rel_residual, .. }) => CgReport { iterations, relative_residual: rel_residual, converged: false },
+    match faer_cg(&precond, &op, b, x, tol, max_iter, stack) {
+        Ok(report) => report,
         // A search direction of zero curvature: the iteration stops where it is (a consistent
         // singular system that has converged, or an operator that is not definite).
-        Err(_) => {
+        Err(iterations) => {
             s.residual.resize(n, 0.0);
             let apply = op.apply.into_inner().expect("operator lock");
             apply(x, &mut s.residual);
