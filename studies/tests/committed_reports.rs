@@ -1,7 +1,8 @@
 //! Every committed report under `reports/` is what this code renders from the report's own
 //! stored cases: `flipmhd study NAME --report-only` on a copy of the folder rewrites every
 //! figure, data table, summary.json and REPORT.md byte for byte (the provenance line aside,
-//! which names the commit and the date). A change to an analysis, a figure or a report text
+//! which names the commit and the date of the render; the line naming the commits the cases
+//! were computed at comes from the stored records and is compared). A change to an analysis, a figure or a report text
 //! that is not followed by regenerating the reports fails here.
 
 use std::path::{Path, PathBuf};

@@ -10,9 +10,10 @@
 //!
 //! The framework ([`Typed`]) does all I/O and every mode of `flipmhd study NAME`:
 //! - each finished case is written to `<out>/cases/<id>.json` with the case beside its result
-//!   and its [`Cost`] (a non-finite number as the string "NaN", "Infinity" or "-Infinity",
-//!   which serde_json would write as an unreadable `null`); a stored result is used only when
-//!   its case equals the planned one;
+//!   and its [`Cost`] and the commit and date it was computed at ([`Computed`]; a record
+//!   written before that was kept reads back without) (a non-finite number as the string
+//!   "NaN", "Infinity" or "-Infinity", which serde_json would write as an unreadable `null`);
+//!   a stored result is used only when its case equals the planned one;
 //!   cases run in parallel, or one at a time (short ones repeated) for a study whose subject
 //!   is run time ([`Study::timing`], [`Timing::Alone`]);
 //! - `study NAME` runs every case (in parallel), stores it, then renders from the stored
@@ -22,9 +23,10 @@
 //!   (I 0-based, 0 <= I < N) runs the cases k with k % N == I that are not stored yet;
 //!   `--collect` names the missing cases (exit 2) or renders.
 //!
-//! Rendering writes the figures, REPORT.md (provenance line, the section, the claims table,
-//! the cost table) and summary.json (`findings`: the serialised findings; `claims`; `cost`
-//! per case). Findings must not depend on [`Cost`]: wall times differ between processes,
+//! Rendering writes the figures, REPORT.md (the provenance line of the render, the line
+//! naming the commits the cases were computed at ([`CasesComputed`]), the section, the claims
+//! table, the cost table) and summary.json (`findings`: the serialised findings; `claims`;
+//! `cost` per case; `cases_computed`: the cases by commit). Findings must not depend on [`Cost`]: wall times differ between processes,
 //! and findings are compared bit for bit across shards. Curves that only figures draw may be
 //! `#[serde(skip)]` in the findings (their data are the figures' CSV files).
 //!
@@ -45,6 +47,7 @@ mod figure;
 pub mod fit;
 pub mod format;
 mod method;
+mod provenance;
 mod record_json;
 pub mod run_dir;
 pub mod sampled;
@@ -53,12 +56,13 @@ mod store;
 mod table;
 
 pub use claims::{claims_table, Agreement, Claim};
-pub use driver::{provenance, Mode, Shard, Typed};
+pub use driver::{Mode, Shard, Typed};
 pub use error::StudyError;
 pub use figure::{Figure, Measured};
 pub use fit::log_slope;
 pub use format::{fixed, signed_pct};
 pub use method::Method;
+pub use provenance::{provenance, CasesComputed, Computed};
 pub use sampled::{log_crossing, trapezoid};
 pub use simulate::{run_case, scenes_dir, simulation, CaseSpec, Run, Snapshot};
 pub use store::{Cost, Done};
@@ -147,6 +151,8 @@ pub struct Report {
     /// The contents of summary.json.
     pub summary: Value,
     pub claims: Vec<Claim>,
+    /// The study's cases by the commit they were computed at.
+    pub computed: CasesComputed,
 }
 
 /// What a study's `report` part writes: its REPORT.md section, its claims, and data tables
