@@ -88,12 +88,13 @@ fn random_below(n: u64) -> u64 {
     (nanos / 1000).wrapping_mul(6364136223846793005) % n
 }
 
-/// The record without what differs between processes: its cost, and the runs' wall times.
+/// The record without what differs between processes: its cost, the date it was computed
+/// at, and the runs' wall times.
 fn physics(record: &Path) -> Value {
     fn strip(v: &mut Value) {
         match v {
             Value::Object(m) => {
-                m.retain(|k, _| !matches!(k.as_str(), "cost" | "wall_s" | "time_per_step_s"));
+                m.retain(|k, _| !matches!(k.as_str(), "cost" | "computed" | "wall_s" | "time_per_step_s"));
                 m.values_mut().for_each(strip);
             }
             Value::Array(a) => a.iter_mut().for_each(strip),
