@@ -15,6 +15,8 @@ pub struct Axis {
     pub(super) label: String,
     pub(super) scale: Scale,
     pub(super) fixed: Option<(f64, f64)>,
+    /// Series spread sideways by colour ([`Axis::dodged`]).
+    pub(super) dodge: bool,
 }
 
 /// How values are placed along an axis.
@@ -30,21 +32,21 @@ pub(super) enum Scale {
 impl Axis {
     /// A linear axis; `label` names the quantity and unit, e.g. `"t (code units)"`.
     pub fn linear(label: impl Into<String>) -> Self {
-        Self { label: label.into(), scale: Scale::Linear, fixed: None }
+        Self { label: label.into(), scale: Scale::Linear, fixed: None, dodge: false }
     }
 
     /// A logarithmic axis (plotters' log coordinate). Its fitted range spans the positive data
     /// with a margin of 4 % of their decades; points `<= 0` are left out and counted in the
     /// legend.
     pub fn log(label: impl Into<String>) -> Self {
-        Self { label: label.into(), scale: Scale::Log, fixed: None }
+        Self { label: label.into(), scale: Scale::Log, fixed: None, dodge: false }
     }
 
     /// A categorical axis: case `k` of `names` sits at x = k, with its name as the tick label
     /// (a stability map's axis names its cases). Series on it are spread sideways by colour,
     /// so that two methods at one case do not hide each other.
     pub fn categories<S: Into<String>>(label: impl Into<String>, names: impl IntoIterator<Item = S>) -> Self {
-        Self { label: label.into(), scale: Scale::Categories(names.into_iter().map(Into::into).collect()), fixed: None }
+        Self { label: label.into(), scale: Scale::Categories(names.into_iter().map(Into::into).collect()), fixed: None, dodge: false }
     }
 
     /// The same axis with the fixed range `[lo, hi]` instead of one fitted to the data. An
@@ -52,6 +54,26 @@ impl Axis {
     pub fn range(mut self, lo: f64, hi: f64) -> Self {
         self.fixed = Some((lo, hi));
         self
+    }
+
+    /// The same linear or log axis with the series spread sideways by colour, as on a
+    /// categorical axis: where two methods share an x (a case run by both), their markers and
+    /// error bars sit side by side instead of over each other. Drawing only: the data, the CSV
+    /// and the tick positions keep the true x.
+    pub fn dodged(mut self) -> Self {
+        self.dodge = true;
+        self
+    }
+
+    /// `v` moved by `d` along the axis where straight lines are straight (decades on a log
+    /// axis); `v` itself for `d = 0`.
+    pub(super) fn shift(&self, v: f64, d: f64) -> f64 {
+        let log = self.scale == Scale::Log;
+        if d == 0.0 {
+            v
+        } else {
+            from_linear(log, to_linear(log, v) + d)
+        }
     }
 
     /// The axis label.

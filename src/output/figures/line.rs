@@ -216,7 +216,7 @@ impl LinePlot {
         let looks = self.looks()?;
         self.check_errors()?;
         let offsets = self.dodge(&looks);
-        let xs = || self.series.iter().zip(&offsets).flat_map(|(s, dx)| s.points.iter().map(move |p| p.0 + dx));
+        let xs = || self.series.iter().zip(&offsets).flat_map(|(s, &dx)| s.points.iter().map(move |p| self.x.shift(p.0, dx)));
         let x = self.x.span(xs());
         let in_x = |v: f64| {
             let (a, b) = x.linear_bounds();
@@ -228,7 +228,7 @@ impl LinePlot {
             .iter()
             .zip(&offsets)
             .filter(|(s, _)| s.kind != Kind::Stopped)
-            .flat_map(|(s, dx)| bar_ends(s).filter(move |p| in_x(p.0 + dx)).flat_map(|p| [p.1, p.2, p.3]));
+            .flat_map(|(s, &dx)| bar_ends(s).filter(move |p| in_x(self.x.shift(p.0, dx))).flat_map(|p| [p.1, p.2, p.3]));
         let y = self.y.span(ys);
         let entries =
             self.series.iter().zip(&looks).map(|(s, look)| Entry { label: self.legend_label(s), look: *look }).collect::<Vec<_>>();
@@ -296,10 +296,13 @@ impl LinePlot {
         Ok(())
     }
 
-    /// Sideways offsets on a categorical x axis: one slot per colour, so that the methods at
-    /// one case sit side by side; zero on other axes.
+    /// Sideways offsets (along the x axis where straight lines are straight: decades on a
+    /// log axis), one slot per colour, so that the methods at one x sit side by side: on a
+    /// categorical axis slots of up to a quarter of a case, on a [`Axis::dodged`] one slots of
+    /// [`DODGE`] of the data's extent; zero on other axes.
     fn dodge(&self, looks: &[Look]) -> Vec<f64> {
-        if !matches!(self.x.scale, super::axis::Scale::Categories(_)) {
+        let categories = matches!(self.x.scale, super::axis::Scale::Categories(_));
+        if !categories && !self.x.dodge {
             return vec![0.0; self.series.len()];
         }
         let mut colors: Vec<RGBColor> = Vec::new();
@@ -309,7 +312,12 @@ impl LinePlot {
             }
         }
         let n = colors.len().max(1) as f64;
-        let width = (0.7 / n).min(0.25);
+        let width = if categories {
+            (0.7 / n).min(0.25)
+        } else {
+            let (lo, hi) = self.x.span(self.series.iter().flat_map(|s| s.points.iter().map(|p| p.0))).linear_bounds();
+            DODGE * (hi - lo)
+        };
         self.series
             .iter()
             .zip(looks)
@@ -334,6 +342,8 @@ impl LinePlot {
     }
 }
 
+/// Slot width of a dodged continuous axis, as a fraction of its extent.
+const DODGE: f64 = 0.02;
 /// Palette index of reference lines (grey).
 const REFERENCE_COLOR: usize = 7;
 /// Width of a line plot and height without legend (pixels).
@@ -465,7 +475,7 @@ impl Prepared<'_> {
     ) -> DrawResult<(), DB> {
         let (s, look) = (&self.plot.series[k], self.looks[k]);
         let dx = self.offsets[k];
-        let shifted: Vec<(f64, f64)> = s.points.iter().map(|&(x, y)| (x + dx, y)).collect();
+        let shifted: Vec<(f64, f64)> = s.points.iter().map(|&(x, y)| (self.plot.x.shift(x, dx), y)).collect();
         let (runs, markers) = visible_parts(&shifted, (&self.x, &self.y));
         chart.draw_series(runs.iter().filter_map(|r| look.line_element(r.clone())))?;
         self.draw_errors(chart, k)?;
@@ -493,7 +503,7 @@ impl Prepared<'_> {
         let (y0, y1) = self.y.linear_bounds();
         let cut = |v: f64| self.y.value_at(self.y.to_linear(v).clamp(y0, y1));
         let bars = bar_ends(s)
-            .map(|(x, y, lo, hi)| (x + dx, y, lo, hi))
+            .map(|(x, y, lo, hi)| (self.plot.x.shift(x, dx), y, lo, hi))
             .filter(|&(x, y, lo, hi)| {
                 let (tx, ty) = (self.x.to_linear(x), self.y.to_linear(y));
                 lo < hi && tx >= x0 && tx <= x1 && ty >= y0 && ty <= y1 && self.y.to_linear(lo).is_finite()
@@ -520,7 +530,7 @@ impl Prepared<'_> {
             let y = -0.5 + (j as f64 + 1.0) / (m + 1.0);
             let (lo, hi) = self.x.linear_bounds();
             let look = self.looks[k];
-            let xs = self.plot.series[k].points.iter().map(|p| p.0 + self.offsets[k]);
+            let xs = self.plot.series[k].points.iter().map(|p| self.plot.x.shift(p.0, self.offsets[k]));
             let visible = xs.filter(|&x| self.x.to_linear(x) >= lo && self.x.to_linear(x) <= hi);
             strip.draw_series(visible.map(|x| MarkerElement {
                 at: (x, y),
@@ -683,6 +693,30 @@ mod tests {
         let svg = std::fs::read_to_string(dir.join("map.svg")).unwrap();
         assert!(names.iter().all(|n| svg.contains(n)));
         std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn a_dodged_log_axis_spreads_methods_by_decades_and_keeps_the_data() {
+        let both = |x: Axis| {
+            LinePlot::new("Speed-up", x, Axis::linear("speed-up (dimensionless)"))
+                .series(Series::new("FLIP", vec![(1e3, 1.3), (1e5, 1.1)]).errors(vec![0.05, 0.05]).color(0))
+                .series(Series::new("PPM", vec![(1e3, 0.9), (1e5, 1.1)]).errors(vec![0.05, 0.05]).color(1))
+                .series(Series::reference("ideal", vec![(1e3, 2.0), (1e5, 2.0)]))
+        };
+        let plot = both(Axis::log("cells").dodged());
+        let prepared = plot.prepare().unwrap();
+        // Two decades of data, two colours: slots of DODGE x 2 decades either side of the point.
+        let d = DODGE * 2.0 * (1.0 + 2.0 * 0.04);
+        assert!(
+            (prepared.offsets[0] + d / 2.0).abs() < 1e-3 * d && (prepared.offsets[1] - d / 2.0).abs() < 1e-3 * d,
+            "{:?}",
+            prepared.offsets
+        );
+        assert_eq!(prepared.offsets[2], 0.0, "references stay in place");
+        assert!(prepared.x.lo < plot.x.shift(1e3, prepared.offsets[0]) && plot.x.shift(1e3, prepared.offsets[0]) < 1e3);
+        // Drawing only: the data keep their x.
+        assert_eq!(plot.csv(), both(Axis::log("cells")).csv());
+        assert!(both(Axis::log("cells")).prepare().unwrap().offsets.iter().all(|&o| o == 0.0));
     }
 
     #[test]
