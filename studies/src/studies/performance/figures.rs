@@ -107,14 +107,15 @@ fn speedup(f: &Findings) -> Figure {
     let mut series: Vec<(String, Series)> = [Method::Flip, Method::Ppm]
         .iter()
         .map(|&m| {
-            let mut pts: Vec<(f64, f64)> = f
+            let mut pts: Vec<(f64, f64, f64)> = f
                 .speedups
                 .iter()
                 .filter(|s| s.family == Family::Scaling && s.method == m)
-                .map(|s| ((s.n * s.n) as f64, s.speedup.value))
+                .map(|s| ((s.n * s.n) as f64, s.speedup.value, s.speedup.se))
                 .collect();
             pts.sort_by(|a, b| a.0.total_cmp(&b.0));
-            (m.key().to_string(), Series::new(m.label(), pts).color(color(m)))
+            let (xy, se) = (pts.iter().map(|p| (p.0, p.1)).collect(), pts.iter().map(|p| p.2).collect());
+            (m.key().to_string(), Series::new(m.label(), xy).errors(se).color(color(m)))
         })
         .collect();
     let xs: Vec<f64> = series.iter().flat_map(|(_, s)| s.data().iter().map(|p| p.0)).collect();
@@ -127,8 +128,8 @@ fn speedup(f: &Findings) -> Figure {
         series.push(("ideal".into(), Series::reference("ideal 2", vec![(lo, 2.0), (hi, 2.0)])));
     }
     let plot = LinePlot::new(
-        "2-thread speed-up of the whole step",
-        Axis::log("cells"),
+        "2-thread speed-up of the whole step (bars: one standard error within a run)",
+        Axis::log("cells (methods set apart sideways)").dodged(),
         Axis::linear("time per step on 1 thread / on 2 threads").range(0.0, 2.2),
     );
     Figure::line("speedup", plot, series.iter().map(|(c, s)| (c.as_str(), s.clone())).collect())
