@@ -16,6 +16,8 @@ use faer::sparse::{Pair, SparseColMatRef, SymbolicSparseColMat};
 use faer::{Conj, MatMut, MatRef, Par, Side};
 use std::sync::Mutex;
 
+pub mod gauss_seidel;
+
 /// Lower triangle of a symmetric sparsity pattern in compressed-column form, built by faer.
 #[derive(Clone, Debug)]
 pub struct Pattern {

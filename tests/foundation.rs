@@ -248,11 +248,14 @@ fn acoustic_damping_is_the_discrete_map_of_the_theta_scheme() {
 /// refactorises at most one solve in ten; on the Brio-Wu shock tube (PPM), where the matrix
 /// changes too fast for the iteration, it falls back to direct solves and wastes at most a
 /// quarter of an iteration a solve (an iteration costs a quarter of a factorisation at 256^2).
+/// On the field loop (acoustic Courant 0.29, a diagonally dominant matrix) the Gauss-Seidel-
+/// preconditioned iteration solves every step from p^n in at most 4 iterations, never factorising.
 #[test]
 fn the_reused_pressure_factor_gives_the_direct_solves_run_to_round_off() {
     for (scene, sets, factorisations, iterations) in [
         ("rt.toml", vec!["scene.t_end=2.0", "method.kind=\"flip\""], 0.1, 5.0),
         ("brio_wu.toml", vec!["method.kind=\"ppm\"", "mesh.nx=200"], 1.0, 0.25),
+        ("field_loop.toml", vec!["method.kind=\"flip\"", "mesh.nx=32", "mesh.ny=16", "scene.t_end=0.5"], 0.0, 4.0),
     ] {
         let mut runs = Vec::new();
         for how in ["reuse", "direct"] {

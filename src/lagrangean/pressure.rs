@@ -9,14 +9,18 @@
 //!   (K'^-1 + dt D M^-1 D^T) p* = K'^-1 p^n - D (u^n + dt M^-1 f),
 //! so that the step is not limited by the sound or fast speed.
 //!
-//! The matrix changes little from step to step (the Eulerian mesh is fixed; dt, K' and M move
-//! with the flow), so it is not refactorised every step: conjugate gradients preconditioned
-//! with the factor of an earlier step's matrix solve it to round-off in a few iterations, and
-//! the matrix is refactorised when they take more than [`REFACTOR_AFTER`] iterations, and
-//! solved directly for a while where even a factor one step old is not close enough ([`Plan`]).
+//! Below an acoustic Courant number of about 0.4 the matrix is diagonally dominant (nearly
+//! K'^-1) and conjugate gradients preconditioned with a symmetric Gauss-Seidel sweep solve it
+//! to round-off in a few iterations, with no factor ([`DOMINANT`]). Otherwise: the matrix
+//! changes little from step to step (the Eulerian mesh is fixed; dt, K' and M move with the
+//! flow), so it is not refactorised every step: conjugate gradients preconditioned with the
+//! factor of an earlier step's matrix solve it to round-off in a few iterations, and the matrix
+//! is refactorised when they take more than [`REFACTOR_AFTER`] iterations, and solved directly
+//! for a while where even a factor one step old is not close enough ([`Plan`]).
 
 use crate::mesh::{Geometry, Topology};
 pub use crate::scene::file::PressureSolve;
+use crate::solvers::gauss_seidel::{GaussSeidel, Grid};
 use crate::solvers::{grid_dissection, CgReport, FactorSize, NotPositiveDefinite, Pattern, SparseCholesky};
 use crate::state::Vec3Field;
 use std::sync::Arc;
@@ -31,6 +35,8 @@ pub struct PressureSystem {
     how: PressureSolve,
     plan: Plan,
     counts: SolveCounts,
+    /// The sweep that preconditions the diagonally dominant systems (with `Reuse`).
+    smoother: Option<GaussSeidel>,
 }
 
 const NONE: usize = usize::MAX;
@@ -50,6 +56,18 @@ pub const REFACTOR_AFTER: usize = 4;
 
 /// A solve that has not converged after this many iterations refactorises at once.
 pub const MAX_ITERATIONS: usize = 8;
+
+/// A matrix whose off-diagonal absolute row sums are at most this fraction of its diagonal is
+/// solved by conjugate gradients preconditioned with a symmetric Gauss-Seidel sweep, without a
+/// factor (at an acoustic Courant number of 0.3 the fraction is ~0.25). Field loop 128 x 64
+/// (acoustic Courant 0.29, 2 threads): 3 iterations a solve, the pressure phase 2.8 ms a step
+/// against 3.65-4.14 ms with the reused factor (interleaved runs); from a fraction ~0.7
+/// (Courant 0.6) the sweep needs about twice the iterations and the factor is the better bet.
+pub const DOMINANT: f64 = 0.5;
+
+/// A sweep-preconditioned solve that has not converged after this many iterations is
+/// handed to the factor.
+pub const SMOOTHED_MAX_ITERATIONS: usize = 12;
 
 /// How the pressure system has been solved so far.
 #[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -134,7 +152,10 @@ impl PressureSystem {
             })
             .collect();
         let diagonal = (0..nc).map(|c| pattern.position(c, c)).collect();
+        let grid = Grid { extent: topo.axes.map(|a| a.cells), periodic: topo.axes.map(|a| a.periodic) };
+        let smoother = (how == PressureSolve::Reuse).then(|| GaussSeidel::new(&pattern, grid));
         PressureSystem {
+            smoother,
             solver: SparseCholesky::with_order(pattern, order),
             element,
             diagonal,
@@ -191,6 +212,16 @@ impl PressureSystem {
         self.right_hand_side(geom, stiffness, p_old, predictor);
         self.counts.solves += 1;
         self.plan.age += 1;
+        if let Some(gs) = self.smoother.as_mut() {
+            if gs.update(&self.solver.values) <= DOMINANT {
+                pstar.copy_from_slice(p_old);
+                let report = gs.solve(&self.rhs, pstar, TOLERANCE, SMOOTHED_MAX_ITERATIONS);
+                self.counts.iterations += report.iterations;
+                if report.converged {
+                    return Ok(());
+                }
+            }
+        }
         if self.how == PressureSolve::Reuse && self.solver.factored_values().is_some() && self.plan.direct == 0 {
             // From p^n: p* = p^n - K' D u^{n+1} differs from it by the step's compression.
             let report = self.iterate(p_old, pstar);
@@ -277,6 +308,57 @@ impl PressureSystem {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::mesh::{Boundaries, Mesh, Side};
+
+    /// The system of an `n[0] x n[1]` mesh of unit density and sound speed at acoustic Courant
+    /// number `courant` (the Laplacian part beside K'^-1 grows as its square), with a pressure
+    /// and a velocity that vary from cell to cell; periodic in x, walls in y.
+    fn system(n: [usize; 2], courant: f64, how: PressureSolve) -> (PressureSystem, Geometry, f64, [Vec<f64>; 3], Vec3Field) {
+        let bounds = Boundaries { x: [Side::Periodic, Side::Periodic], y: [Side::Wall, Side::Wall] };
+        let mesh = Mesh::uniform(n[0], n[1], [[0.0, 1.0], [0.0, 0.7]], bounds);
+        let geom = Geometry::new(&mesh);
+        let h = geom.spacing.iter().copied().fold(f64::INFINITY, f64::min);
+        let dt = courant * h;
+        let (nc, nv) = (mesh.ncells(), mesh.nvertices());
+        let wobble = |k: usize, a: f64| 1.0 + a * ((k as f64) * 0.37).sin();
+        let stiffness = (0..nc).map(|c| dt * wobble(c, 0.2) / geom.volume[c]).collect();
+        let p_old = (0..nc).map(|c| wobble(c, 0.1)).collect();
+        let vmass = (0..nv).map(|v| mesh.topo.vertex_cells[v].iter().map(|(c, _)| 0.25 * geom.volume[c]).sum::<f64>() * wobble(v, 0.3)).collect();
+        let mut predictor = Vec3Field::zeros(nv);
+        for v in 0..nv {
+            let mut w = [(mesh.y[v] * 9.0).sin(), (mesh.x[v] * 7.0).cos(), 0.0];
+            mesh.topo.constraint[v].apply(&mut w);
+            predictor.set(v, w);
+        }
+        (PressureSystem::new(mesh.topo.clone(), how), geom, dt, [stiffness, p_old, vmass], predictor)
+    }
+
+    /// Below an acoustic Courant number of ~0.4 the sweep-preconditioned iteration reaches the
+    /// tolerance from a poor guess in a few iterations with no factor (a symmetric sweep on a
+    /// matrix of dominance ~0.25 leaves ~0.25^2 of the error, so ~25 digits in 6-8), agrees
+    /// with the direct solve to round-off and gives the same bits on 1 and 2 threads (its loops
+    /// run in parallel from 4096 rows a colour); above it the factor solves, as before.
+    #[test]
+    fn the_sweep_preconditioned_solve_agrees_with_the_direct_one() {
+        for (n, courant, most) in [([24, 17], 0.3, 8), ([97, 70], 0.3, 8), ([160, 110], 0.3, 8), ([97, 70], 2.0, 0)] {
+            let solve = |how: PressureSolve, threads: usize| {
+                let (mut sys, geom, dt, [k, p, m], w) = system(n, courant, how);
+                let mut out = vec![0.0; k.len()];
+                let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().expect("pool");
+                pool.install(|| sys.solve(&geom, dt, &k, &p, &m, &w, &mut out)).expect("positive definite");
+                (out, sys.counts())
+            };
+            let (direct, _) = solve(PressureSolve::Direct, 1);
+            let (mg, counts) = solve(PressureSolve::Reuse, 1);
+            let (mg2, _) = solve(PressureSolve::Reuse, 2);
+            let scale = direct.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+            let err = direct.iter().zip(&mg).fold(0.0f64, |a, (d, g)| a.max((d - g).abs()));
+            assert_eq!(mg, mg2, "{n:?} Courant {courant}: 1 and 2 threads");
+            assert_eq!(counts.factorisations, usize::from(most == 0), "{n:?} Courant {courant}: {counts:?}");
+            assert!(counts.iterations <= most && (most == 0 || counts.iterations > 0), "{n:?} Courant {courant}: {counts:?}");
+            assert!(err <= 1e-12 * scale, "{n:?} Courant {courant}: error {err:e} of {scale:e}");
+        }
+    }
 
     #[test]
     fn the_plan_backs_off_where_a_fresh_factor_is_not_close_enough_and_returns_where_it_is() {
