@@ -281,8 +281,11 @@ impl SparseCholesky {
         let product: &mut Apply<'_> = &mut |x, y| pattern.apply(values, x, y);
         let op = FnOperator { n, apply: Mutex::new(product) };
         let precond = FactorPreconditioner { llt: LltRef::new(&self.symbolic, &self.factor), symbolic: &self.symbolic };
-        faer_cg(&precond, &op, b, x, tol, max_iter, &mut self.cg_stack)
-            .unwrap_or_else(|iterations| CgReport { iterations, relative_residual: f64::NAN, converged: false })
+        faer_cg(&precond, &op, b, x, tol, max_iter, &mut self.cg_stack).unwrap_or_else(|iterations| CgReport {
+            iterations,
+            relative_residual: f64::NAN,
+            converged: false,
+        })
     }
 
     /// Solve in place with the current factorisation (sequential: faer's parallel triangular

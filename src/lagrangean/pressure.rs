@@ -323,7 +323,8 @@ mod tests {
         let wobble = |k: usize, a: f64| 1.0 + a * ((k as f64) * 0.37).sin();
         let stiffness = (0..nc).map(|c| dt * wobble(c, 0.2) / geom.volume[c]).collect();
         let p_old = (0..nc).map(|c| wobble(c, 0.1)).collect();
-        let vmass = (0..nv).map(|v| mesh.topo.vertex_cells[v].iter().map(|(c, _)| 0.25 * geom.volume[c]).sum::<f64>() * wobble(v, 0.3)).collect();
+        let vmass =
+            (0..nv).map(|v| mesh.topo.vertex_cells[v].iter().map(|(c, _)| 0.25 * geom.volume[c]).sum::<f64>() * wobble(v, 0.3)).collect();
         let mut predictor = Vec3Field::zeros(nv);
         for v in 0..nv {
             let mut w = [(mesh.y[v] * 9.0).sin(), (mesh.x[v] * 7.0).cos(), 0.0];

@@ -96,7 +96,17 @@ impl GaussSeidel {
         });
         assert!(independent, "the pattern couples cells beyond their 8 neighbours");
         let values = vec![0.0; col.len()];
-        GaussSeidel { row_ptr, col, source, values, inverse_diagonal: vec![0.0; n], colours, b: vec![0.0; n], x: vec![0.0; n], cg_stack: None }
+        GaussSeidel {
+            row_ptr,
+            col,
+            source,
+            values,
+            inverse_diagonal: vec![0.0; n],
+            colours,
+            b: vec![0.0; n],
+            x: vec![0.0; n],
+            cg_stack: None,
+        }
     }
 
     fn rows(&self) -> usize {
