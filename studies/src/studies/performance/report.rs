@@ -365,10 +365,13 @@ fn ladder_table(f: &Findings) -> Table {
 }
 
 fn pressure_text() -> String {
-    "The moving flows solve the implicit pressure by conjugate gradients preconditioned with the factor of an earlier step's \
-     matrix (`method.pressure_solve = \"reuse\"`, to a relative residual of 32 eps), refactorising when a solve needs more \
-     than 4 iterations; the uniform flow of the scaling cases solves it directly (a numeric factorisation every step), because \
-     there the iteration would start at its answer. Counts over each whole run (start and warm-up included):\n\n"
+    "The moving flows solve the implicit pressure by conjugate gradients from p^n to a relative residual of 32 eps \
+     (`method.pressure_solve = \"reuse\"`): where the matrix is diagonally dominant (off-diagonal row sums at most half the \
+     diagonal: an acoustic Courant number below about 0.4, as on the field loop and the oblique Alfven wave here) \
+     preconditioned with a symmetric four-colour Gauss-Seidel sweep and no factor; elsewhere (the eddy) with the factor of \
+     an earlier step's matrix, refactorising when a solve needs more than 4 iterations. The uniform flow of the scaling \
+     cases solves it directly (a numeric factorisation every step), because there the iteration would start at its answer. \
+     Counts over each whole run (start and warm-up included); the iterations are of either preconditioner:\n\n"
         .into()
 }
 
