@@ -371,8 +371,8 @@ fn column_mut(m: MatMut<'_, f64>) -> &mut [f64] {
 /// y = A x of a matrix-free operator.
 pub type Apply<'a> = dyn FnMut(&[f64], &mut [f64]) + Send + 'a;
 
-/// A matrix-free operator `apply(x, y)`: y = A x, for faer's conjugate gradients (which need
-/// a shared reference; the lock is taken once per product).
+/// A matrix-free operator `apply(x, y)`: y = A x (or a preconditioner z = B r), for faer's
+/// conjugate gradients (which need a shared reference; the lock is taken once per product).
 struct FnOperator<'a> {
     n: usize,
     apply: Mutex<&'a mut Apply<'a>>,
@@ -402,6 +402,8 @@ impl LinOp<f64> for FnOperator<'_> {
         self.apply(out, rhs, par, stack);
     }
 }
+
+impl Precond<f64> for FnOperator<'_> {}
 
 /// Diagonal (Jacobi) preconditioner z = D^-1 r.
 #[derive(Debug)]

@@ -10,12 +10,12 @@
 //! dropped there (at low Mach number 10-14 times slower than factorising, notes in the commit
 //! log of branch wt/multigrid-experiment).
 
-use super::{column, column_mut, faer_cg, CgReport, Pattern};
-use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
+use super::{faer_cg, Apply, CgReport, FnOperator, Pattern};
+use faer::dyn_stack::MemBuffer;
 use faer::matrix_free::conjugate_gradient::conjugate_gradient_scratch;
-use faer::matrix_free::{LinOp, Precond};
-use faer::{MatMut, MatRef, Par};
+use faer::Par;
 use rayon::prelude::*;
+use std::sync::Mutex;
 
 /// Loops over fewer rows than this run on one thread (the same arithmetic either way).
 const PARALLEL_ROWS: usize = 4096;
@@ -44,7 +44,7 @@ impl Grid {
 }
 
 /// The matrix in full row storage, each row's diagonal first, refilled from the lower triangle
-/// before each solve, and the buffers of the sweep.
+/// before each solve.
 pub struct GaussSeidel {
     row_ptr: Vec<usize>,
     col: Vec<u32>,
@@ -54,9 +54,6 @@ pub struct GaussSeidel {
     inverse_diagonal: Vec<f64>,
     /// Rows by colour.
     colours: Vec<Vec<u32>>,
-    /// The right-hand side and the result of a preconditioner application.
-    b: Vec<f64>,
-    x: Vec<f64>,
     /// Scratch of faer's conjugate gradients (allocated by the first solve).
     cg_stack: Option<MemBuffer>,
 }
@@ -96,17 +93,7 @@ impl GaussSeidel {
         });
         assert!(independent, "the pattern couples cells beyond their 8 neighbours");
         let values = vec![0.0; col.len()];
-        GaussSeidel {
-            row_ptr,
-            col,
-            source,
-            values,
-            inverse_diagonal: vec![0.0; n],
-            colours,
-            b: vec![0.0; n],
-            x: vec![0.0; n],
-            cg_stack: None,
-        }
+        GaussSeidel { row_ptr, col, source, values, inverse_diagonal: vec![0.0; n], colours, cg_stack: None }
     }
 
     fn rows(&self) -> usize {
@@ -152,9 +139,9 @@ impl GaussSeidel {
 
     /// One Gauss-Seidel sweep of A x = b over the colours in order (`forward`) or in reverse:
     /// the rows of a colour do not couple, so each colour is updated at once.
-    fn sweep(&mut self, forward: bool) {
+    fn sweep(&self, b: &[f64], x: &mut [f64], forward: bool) {
         let n = self.colours.len();
-        let (b, inverse, x) = (&self.b, &self.inverse_diagonal, SharedRow(self.x.as_mut_ptr()));
+        let (inverse, x) = (&self.inverse_diagonal, SharedRow(x.as_mut_ptr()));
         for k in 0..n {
             let rows = &self.colours[if forward { k } else { n - 1 - k }];
             let relax = |&r: &u32| {
@@ -175,12 +162,10 @@ impl GaussSeidel {
 
     /// z = B r: a forward and a backward sweep from zero (symmetric, so conjugate gradients
     /// may use it).
-    fn precondition(&mut self, r: &[f64], z: &mut [f64]) {
-        self.b.copy_from_slice(r);
-        self.x.fill(0.0);
-        self.sweep(true);
-        self.sweep(false);
-        z.copy_from_slice(&self.x);
+    fn precondition(&self, r: &[f64], z: &mut [f64]) {
+        z.fill(0.0);
+        self.sweep(r, z, true);
+        self.sweep(r, z, false);
     }
 
     /// Solve A x = b for the matrix of the last [`Self::update`] by conjugate gradients
@@ -190,8 +175,9 @@ impl GaussSeidel {
         let n = b.len();
         let mut stack = self.cg_stack.take();
         let report = {
-            let this = std::sync::Mutex::new(&mut *self);
-            let (op, precond) = (Operator { gs: &this, n, precondition: false }, Operator { gs: &this, n, precondition: true });
+            let this = &*self;
+            let (product, sweeps): (&mut Apply<'_>, &mut Apply<'_>) = (&mut |x, y| this.apply(x, y), &mut |r, z| this.precondition(r, z));
+            let (op, precond) = (FnOperator { n, apply: Mutex::new(product) }, FnOperator { n, apply: Mutex::new(sweeps) });
             let stack = stack.get_or_insert_with(|| MemBuffer::new(conjugate_gradient_scratch(&precond, &op, 1, Par::Seq)));
             faer_cg(&precond, &op, b, x, tol, max_iter, stack)
         };
@@ -212,42 +198,3 @@ impl SharedRow {
         self.0
     }
 }
-
-/// The matrix (y = A x) or the symmetric sweep (z = B r), as faer's operators.
-struct Operator<'a, 'b> {
-    gs: &'a std::sync::Mutex<&'b mut GaussSeidel>,
-    n: usize,
-    precondition: bool,
-}
-
-impl std::fmt::Debug for Operator<'_, '_> {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("GaussSeidelOperator").field("n", &self.n).field("precondition", &self.precondition).finish()
-    }
-}
-
-impl LinOp<f64> for Operator<'_, '_> {
-    fn apply_scratch(&self, _rhs_ncols: usize, _par: Par) -> StackReq {
-        StackReq::EMPTY
-    }
-    fn nrows(&self) -> usize {
-        self.n
-    }
-    fn ncols(&self) -> usize {
-        self.n
-    }
-    fn apply(&self, out: MatMut<'_, f64>, rhs: MatRef<'_, f64>, _par: Par, _stack: &mut MemStack) {
-        let mut gs = self.gs.lock().expect("Gauss-Seidel lock");
-        let (x, y) = (column(rhs), column_mut(out));
-        if self.precondition {
-            gs.precondition(x, y);
-        } else {
-            gs.apply(x, y);
-        }
-    }
-    fn conj_apply(&self, out: MatMut<'_, f64>, rhs: MatRef<'_, f64>, par: Par, stack: &mut MemStack) {
-        self.apply(out, rhs, par, stack);
-    }
-}
-
-impl Precond<f64> for Operator<'_, '_> {}
