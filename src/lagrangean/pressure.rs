@@ -350,11 +350,11 @@ mod tests {
                 (out, sys.counts())
             };
             let (direct, _) = solve(PressureSolve::Direct, 1);
-            let (mg, counts) = solve(PressureSolve::Reuse, 1);
-            let (mg2, _) = solve(PressureSolve::Reuse, 2);
+            let (swept, counts) = solve(PressureSolve::Reuse, 1);
+            let (swept2, _) = solve(PressureSolve::Reuse, 2);
             let scale = direct.iter().fold(0.0f64, |a, v| a.max(v.abs()));
-            let err = direct.iter().zip(&mg).fold(0.0f64, |a, (d, g)| a.max((d - g).abs()));
-            assert_eq!(mg, mg2, "{n:?} Courant {courant}: 1 and 2 threads");
+            let err = direct.iter().zip(&swept).fold(0.0f64, |a, (d, g)| a.max((d - g).abs()));
+            assert_eq!(swept, swept2, "{n:?} Courant {courant}: 1 and 2 threads");
             assert_eq!(counts.factorisations, usize::from(most == 0), "{n:?} Courant {courant}: {counts:?}");
             assert!(counts.iterations <= most && (most == 0 || counts.iterations > 0), "{n:?} Courant {courant}: {counts:?}");
             assert!(err <= 1e-12 * scale, "{n:?} Courant {courant}: error {err:e} of {scale:e}");
