@@ -104,20 +104,26 @@ fn throughput(f: &Findings) -> Figure {
 }
 
 fn speedup(f: &Findings) -> Figure {
-    let mut series: Vec<(String, Series)> = [Method::Flip, Method::Ppm]
-        .iter()
-        .map(|&m| {
-            let mut pts: Vec<(f64, f64, f64)> = f
-                .speedups
-                .iter()
-                .filter(|s| s.family == Family::Scaling && s.method == m)
-                .map(|s| ((s.n * s.n) as f64, s.speedup.value, s.speedup.se))
-                .collect();
-            pts.sort_by(|a, b| a.0.total_cmp(&b.0));
-            let (xy, se) = (pts.iter().map(|p| (p.0, p.1)).collect(), pts.iter().map(|p| p.2).collect());
-            (m.key().to_string(), Series::new(m.label(), xy).errors(se).color(color(m)))
-        })
-        .collect();
+    let mut series: Vec<(String, Series)> = Vec::new();
+    for m in [Method::Flip, Method::Ppm] {
+        let mut pts: Vec<(f64, f64, f64)> = f
+            .speedups
+            .iter()
+            .filter(|s| s.family == Family::Scaling && s.method == m)
+            .map(|s| ((s.n * s.n) as f64, s.speedup.value, s.speedup.se))
+            .collect();
+        pts.sort_by(|a, b| a.0.total_cmp(&b.0));
+        // A speed-up below twice its standard error is not a measurement: drawn as the bound
+        // |value| + 2 se, as the other studies draw theirs.
+        let (measured, bounded): (Vec<&(f64, f64, f64)>, Vec<_>) = pts.iter().partition(|p| !(p.1.abs() < 2.0 * p.2));
+        let (xy, se) = (measured.iter().map(|p| (p.0, p.1)).collect(), measured.iter().map(|p| p.2).collect());
+        series.push((m.key().to_string(), Series::new(m.label(), xy).errors(se).color(color(m))));
+        if !bounded.is_empty() {
+            let bounds = bounded.iter().map(|p| (p.0, p.1.abs() + 2.0 * p.2)).collect();
+            let label = format!("{}: upper bound (< 2 se)", m.label());
+            series.push((format!("{}_bound", m.key()), Series::upper_bounds(label, bounds).color(color(m))));
+        }
+    }
     let xs: Vec<f64> = series.iter().flat_map(|(_, s)| s.data().iter().map(|p| p.0)).collect();
     let (lo, hi) = (xs.iter().copied().fold(f64::INFINITY, f64::min), xs.iter().copied().fold(0.0, f64::max));
     if lo < hi {
