@@ -140,15 +140,19 @@ impl Incidence {
 }
 
 impl Topology {
+    #[inline]
     pub fn nx(&self) -> usize {
         self.axes[0].cells
     }
+    #[inline]
     pub fn ny(&self) -> usize {
         self.axes[1].cells
     }
+    #[inline]
     pub fn ncells(&self) -> usize {
         self.nx() * self.ny()
     }
+    #[inline]
     pub fn nvertices(&self) -> usize {
         self.axes[0].vertices() * self.axes[1].vertices()
     }
@@ -321,10 +325,12 @@ impl Mesh {
         m
     }
 
+    #[inline]
     pub fn ncells(&self) -> usize {
         self.topo.ncells()
     }
 
+    #[inline]
     pub fn nvertices(&self) -> usize {
         self.topo.nvertices()
     }
@@ -374,6 +380,7 @@ impl Mesh {
 
     /// Natural coordinates of a physical point, searching from cell `hint`; the point is first
     /// wrapped into the domain across periodic seams. `None` if it lies outside a wall.
+    #[inline]
     pub fn locate(&self, q: [f64; 2], hint: usize) -> Option<[f64; 2]> {
         let (lo, len) = self.domain();
         let mut q = q;
