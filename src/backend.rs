@@ -8,7 +8,7 @@ use crate::error::{InputError, Trouble};
 use crate::mesh::{Geometry, Mesh};
 use crate::physics::Physics;
 use crate::scene::{InitialCondition, Settings};
-use crate::state::GridState;
+use crate::state::{GridState, Vec3Field};
 
 /// What a back end sees of the run.
 #[derive(Clone, Copy)]
@@ -94,9 +94,17 @@ pub trait Backend: Send {
     /// The start ends: `grid` is the projected grid at t = 0.
     fn start(&mut self, ctx: &Ctx, grid: &GridState);
 
-    /// Step 1: the grid at t^n from the representation: vertex mass and velocity, cell mass,
-    /// the magnetization M in `grid.m`; the core then projects it into `grid.b` (Eqs. 11-12).
+    /// Step 1: the grid at t^n from the representation: cell mass, the magnetization M in
+    /// `grid.m` (the core then projects it into `grid.b`, Eqs. 11-12), and the vertex mass and
+    /// velocity unless [`Backend::vertices_to_grid`] gives them.
     fn to_grid(&mut self, ctx: &Ctx, grid: &mut GridState) -> Result<(), Trouble>;
+
+    /// Step 1's vertex mass and velocity, which the projection does not read: the core runs
+    /// this beside the projection solve (whose triangular solves are sequential). By default
+    /// nothing: [`Backend::to_grid`] gave them.
+    fn vertices_to_grid(&mut self, _ctx: &Ctx, _vmass: &mut [f64], _u: &mut Vec3Field) -> Result<(), Trouble> {
+        Ok(())
+    }
 
     /// Step 1 ends, with B projected: what depends on B (the cell internal energy).
     fn projected(&mut self, ctx: &Ctx, grid: &mut GridState) -> Result<(), Trouble>;

@@ -13,9 +13,9 @@ use crate::physics::Physics;
 use crate::projection::Projection;
 use crate::scene::file::Motion;
 use crate::scene::{Probe, Resolved, Scene, Settings};
-use crate::state::{FieldKind, GridState};
+use crate::state::{FieldKind, GridState, Vec3Field};
 use rayon::prelude::*;
-use std::time::Instant;
+use std::time::{Duration, Instant};
 
 mod clock;
 pub use clock::{Phase, PhaseClock};
@@ -246,11 +246,11 @@ impl State<'_> {
 
 /// Step 1 ends with the projection (Eqs. 11-12): B = M - grad(phi) for an in-plane field, B = M
 /// with only B_z, nothing without a field.
-fn project(projection: Option<&mut Projection>, physics: &Physics, geom: &Geometry, grid: &mut GridState) {
+fn project(projection: Option<&mut Projection>, physics: &Physics, geom: &Geometry, m: &Vec3Field, b: &mut Vec3Field) {
     match (physics.field, projection) {
         (FieldKind::None, _) => {}
-        (_, Some(p)) => p.project(geom, &grid.m, &mut grid.b),
-        (_, None) => grid.b.copy_from(&grid.m),
+        (_, Some(p)) => p.project(geom, m, b),
+        (_, None) => b.copy_from(m),
     }
 }
 
@@ -317,7 +317,7 @@ impl Simulation {
         let physics = &self.settings.physics;
         let ctx = Ctx { physics, mesh: &self.mesh, geom: &self.geom };
         self.backend.initialize(&ctx, self.scene.as_ref(), &mut self.grid)?;
-        project(self.projection.as_mut(), physics, &self.geom, &mut self.grid);
+        project(self.projection.as_mut(), physics, &self.geom, &self.grid.m, &mut self.grid.b);
         if self.scene.hydrostatic() && physics.gravity.is_some() {
             let p_gas = hydrostatic_start(&self.mesh, &self.geom, physics, &self.grid)?;
             self.backend.balance(&ctx, &mut self.grid, &p_gas)?;
@@ -555,14 +555,25 @@ impl Simulation {
         Ok(dt)
     }
 
-    /// Step 1: particles -> grid (back end), the projection (Eqs. 11-12), then what depends on
-    /// the projected B (back end); the result is checked.
+    /// Step 1: particles -> grid (back end), the projection (Eqs. 11-12) with the back end's
+    /// vertex sums beside it, then what depends on the projected B (back end); the result is
+    /// checked.
     fn particles_to_grid(&mut self) -> Result<(), Trouble> {
         let ctx = Ctx { physics: &self.settings.physics, mesh: &self.mesh, geom: &self.geom };
         self.backend.to_grid(&ctx, &mut self.grid)?;
         self.clock.lap(Phase::ToGrid);
-        project(self.projection.as_mut(), ctx.physics, &self.geom, &mut self.grid);
-        self.clock.lap(Phase::Projection);
+        let (backend, projection, timed) = (&mut self.backend, self.projection.as_mut(), self.clock.is_on());
+        let GridState { vmass, u, m, b, .. } = &mut self.grid;
+        let (vertices, projection_took) = rayon::join(
+            || backend.vertices_to_grid(&ctx, vmass, u),
+            || {
+                let t0 = timed.then(Instant::now);
+                project(projection, ctx.physics, ctx.geom, m, b);
+                t0.map_or(Duration::ZERO, |t| t.elapsed())
+            },
+        );
+        vertices?;
+        self.clock.lap_beside(Phase::Projection, projection_took, Phase::ToGrid);
         self.backend.projected(&ctx, &mut self.grid)?;
         self.check_grid()?;
         self.clock.lap(Phase::ToGrid);

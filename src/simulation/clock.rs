@@ -11,9 +11,11 @@ pub enum Phase {
     /// The time step from the material Courant number and the explicit terms' limits.
     TimeStep,
     /// Step 1 in the back end: particles -> grid, and what depends on the projected B (with
-    /// the check of the grid).
+    /// the check of the grid); the vertex sums that run beside the projection count here for
+    /// the time they outlast it.
     ToGrid,
-    /// Step 1's projection (Eqs. 11-12): a solve with the Laplacian factored once per mesh.
+    /// Step 1's projection (Eqs. 11-12): a solve with the Laplacian factored once per mesh (its
+    /// own time, the back end's vertex sums running beside it).
     Projection,
     /// Step 2's implicit total pressure: assembly, numeric factorisation and solve.
     Pressure,
@@ -89,6 +91,18 @@ impl PhaseClock {
         }
     }
 
+    /// `phase` ran `took` of the time since the last phase ended, with `beside` running
+    /// alongside it: `beside` gets the rest of that time (what it added to the wall time).
+    pub(super) fn lap_beside(&mut self, phase: Phase, took: Duration, beside: Phase) {
+        if let Some(t) = self.last {
+            let now = Instant::now();
+            let own = took.min(now - t);
+            self.spent[phase as usize] += own;
+            self.spent[beside as usize] += now - t - own;
+            self.last = Some(now);
+        }
+    }
+
     /// Move `d` of what `from` took to `to` (a sub-phase timed inside another).
     pub(super) fn split(&mut self, from: Phase, to: Phase, d: Duration) {
         if self.on {
@@ -131,6 +145,13 @@ mod tests {
         assert!(c.spent(Phase::Lagrangean) >= Duration::from_millis(2) && c.total() <= wall);
         c.split(Phase::Lagrangean, Phase::Pressure, Duration::from_millis(1));
         assert_eq!(c.spent(Phase::Pressure), Duration::from_millis(1));
+        // A phase run beside another: the other gets the rest of the lap, so the laps still
+        // tile the wall time.
+        let before = c.total();
+        std::thread::sleep(Duration::from_millis(2));
+        c.lap_beside(Phase::Projection, Duration::from_millis(1), Phase::ToGrid);
+        assert_eq!(c.spent(Phase::Projection), Duration::from_millis(1));
+        assert!(c.total() - before >= Duration::from_millis(2) && c.total() <= t0.elapsed());
         // A split never takes more than the phase had: the phases still sum to the same.
         let before = c.total();
         c.split(Phase::ToGrid, Phase::Pressure, Duration::from_secs(5));

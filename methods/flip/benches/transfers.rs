@@ -44,7 +44,7 @@ fn fixture(n: usize) -> Fixture {
     p.sort_by_cell(mesh.ncells(), &mut index, &mut SortScratch::default());
     let weights = Weights::new(&mesh, ORDER, &p);
     let mut grid = GridState::new(mesh.ncells(), mesh.nvertices());
-    vertex_moments(&mesh, &p, &index, &mut grid, &mut TransferScratch::default());
+    vertex_moments(&mesh, &p, &index, &mut grid.vmass, &mut grid.u, &mut TransferScratch::default());
     cell_mass_magnetization(&mesh, &geom, &weights, &p, &index, &mut grid, &mut TransferScratch::default());
     Fixture { mesh, geom, p, index, weights, grid }
 }
@@ -65,7 +65,7 @@ fn transfers(c: &mut Criterion) {
             group.bench_function(BenchmarkId::new(format!("to_grid/{threads}t"), n), |b| {
                 pool.install(|| {
                     b.iter(|| {
-                        vertex_moments(&f.mesh, &f.p, &f.index, &mut f.grid, &mut scratch);
+                        vertex_moments(&f.mesh, &f.p, &f.index, &mut f.grid.vmass, &mut f.grid.u, &mut scratch);
                         cell_mass_magnetization(&f.mesh, &f.geom, &f.weights, &f.p, &f.index, &mut f.grid, &mut scratch);
                     })
                 })

@@ -226,12 +226,16 @@ impl Flip {
         self.weights.update(mesh, self.order, &self.particles);
     }
 
-    /// Particle -> grid (Eqs. 7a, 9, 30c): vertex mass and velocity, cell mass and
-    /// magnetization M_c V_c = sum_p mu_p S_pc.
-    fn gather(&mut self, ctx: &Ctx, grid: &mut GridState) {
+    /// Particle -> vertices (Eq. 30c): vertex mass and velocity, which step 3 takes the change
+    /// from.
+    fn gather_vertices(&mut self, mesh: &Mesh, vmass: &mut [f64], u: &mut Vec3Field) {
+        vertex_moments(mesh, &self.particles, &self.index, vmass, u, &mut self.transfer);
+        self.raw_u.copy_from(u);
+    }
+
+    /// Particle -> cells (Eqs. 7a, 9): cell mass and magnetization M_c V_c = sum_p mu_p S_pc.
+    fn gather_cells(&mut self, ctx: &Ctx, grid: &mut GridState) {
         let p = &self.particles;
-        vertex_moments(ctx.mesh, p, &self.index, grid, &mut self.transfer);
-        self.raw_u.copy_from(&grid.u);
         if ctx.physics.field.any() {
             cell_mass_magnetization(ctx.mesh, ctx.geom, &self.weights, p, &self.index, grid, &mut self.transfer);
         } else {
@@ -371,7 +375,8 @@ impl Backend for Flip {
         if ctx.physics.field.any() && self.options.init_moments == InitMoments::Exact {
             self.exact_moments(ctx, init)?;
         }
-        self.gather(ctx, grid);
+        self.gather_vertices(ctx.mesh, &mut grid.vmass, &mut grid.u);
+        self.gather_cells(ctx, grid);
         self.internal_energy(ctx, grid);
         Ok(())
     }
@@ -406,7 +411,12 @@ impl Backend for Flip {
     }
 
     fn to_grid(&mut self, ctx: &Ctx, grid: &mut GridState) -> Result<(), Trouble> {
-        self.gather(ctx, grid);
+        self.gather_cells(ctx, grid);
+        Ok(())
+    }
+
+    fn vertices_to_grid(&mut self, ctx: &Ctx, vmass: &mut [f64], u: &mut Vec3Field) -> Result<(), Trouble> {
+        self.gather_vertices(ctx.mesh, vmass, u);
         Ok(())
     }
 

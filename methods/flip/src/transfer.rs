@@ -11,7 +11,7 @@ use crate::particles::{CellIndex, Particles};
 use crate::shapes::{reach, vertex_weights, CellStencil};
 use flipmhd::mesh::{Axis, Geometry, Mesh, Topology};
 use flipmhd::solvers::{conjugate_gradient, CgReport, CgScratch};
-use flipmhd::state::GridState;
+use flipmhd::state::{GridState, Vec3Field};
 use rayon::prelude::*;
 
 /// Classes of indices along one axis whose members are at least `spacing` apart (cyclically
@@ -405,8 +405,7 @@ pub fn interleave<const N: usize>(fields: [&[f64]; N], out: &mut Vec<[f64; N]>) 
 }
 
 /// Vertex mass and velocity from the particles (Eq. 30c).
-pub fn vertex_moments(mesh: &Mesh, p: &Particles, index: &CellIndex, grid: &mut GridState, scratch: &mut TransferScratch) {
-    let u = &mut grid.u;
+pub fn vertex_moments(mesh: &Mesh, p: &Particles, index: &CellIndex, vmass: &mut [f64], u: &mut Vec3Field, scratch: &mut TransferScratch) {
     gather_vertices(
         mesh,
         p,
@@ -415,11 +414,11 @@ pub fn vertex_moments(mesh: &Mesh, p: &Particles, index: &CellIndex, grid: &mut 
             let m = p.mass[k];
             [m, m * p.ux[k], m * p.uy[k], m * p.uz[k]]
         },
-        [&mut grid.vmass, &mut u.x, &mut u.y, &mut u.z],
+        [&mut *vmass, &mut u.x, &mut u.y, &mut u.z],
         scratch,
     );
-    for v in 0..grid.vmass.len() {
-        let m = grid.vmass[v];
+    for v in 0..vmass.len() {
+        let m = vmass[v];
         let inv = if m > 0.0 { 1.0 / m } else { 0.0 };
         u.x[v] *= inv;
         u.y[v] *= inv;

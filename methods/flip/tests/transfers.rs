@@ -55,7 +55,7 @@ fn particle_grid_transfers_conserve_mass_and_momentum() {
     p.sort_by_cell(mesh.ncells(), &mut index, &mut SortScratch::default());
     let mut grid = GridState::new(mesh.ncells(), mesh.nvertices());
     let mut scratch = TransferScratch::default();
-    vertex_moments(&mesh, &p, &index, &mut grid, &mut scratch);
+    vertex_moments(&mesh, &p, &index, &mut grid.vmass, &mut grid.u, &mut scratch);
     for order in 0..=2 {
         cell_mass(&mesh, &Weights::new(&mesh, order, &p), &p, &index, &mut grid, &mut scratch);
         let rel = (grid.cmass.iter().sum::<f64>() - p.mass.iter().sum::<f64>()).abs() / p.mass.iter().sum::<f64>();

@@ -28,7 +28,7 @@ mod targets;
 
 pub use analysis::{analyse, exponent_fit, Est, Findings, Row, Target};
 pub use plan::{Case, Family, Method};
-pub use run::{check, CaseResult, PhaseTime};
+pub use run::{check, run as run_case, CaseResult, PhaseTime};
 
 use crate::study::Timing;
 

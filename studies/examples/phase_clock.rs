@@ -1,0 +1,24 @@
+//! Phase clock of one performance case: `cargo run --release -p flipmhd-studies --example
+//! phase_clock -- FAMILY METHOD N THREADS [STEPS]` prints ms a step per phase and the bits'
+//! fingerprint (for before/after checks of a change that must keep the bits).
+use flipmhd_studies::studies::performance::{run_case, Case, Family, Method};
+
+fn main() {
+    let a: Vec<String> = std::env::args().collect();
+    let family = match a[1].as_str() {
+        "scaling" => Family::Scaling,
+        "field_loop" => Family::FieldLoop,
+        "eddy" => Family::Eddy,
+        _ => Family::AlfvenOblique,
+    };
+    let method = if a[2] == "ppm" { Method::Ppm } else { Method::Flip };
+    let steps = a.get(5).map(|s| s.parse().expect("steps"));
+    let case = Case { family, method, n: a[3].parse().expect("n"), threads: a[4].parse().expect("threads"), steps, quick: false };
+    let r = run_case(&case, false).expect("run");
+    let per = |s: f64| 1e3 * s / r.steps as f64;
+    print!("wall {:.3} s {} steps {:.3} ms/step |", r.wall_s, r.steps, per(r.wall_s));
+    for p in &r.phases {
+        print!(" {} {:.3}", p.key, per(p.wall_s));
+    }
+    println!(" | {}", r.fingerprint);
+}
