@@ -36,15 +36,21 @@ pub struct Sum {
     carry: f64,
 }
 
+/// Add `v` to the compensated sum (`sum`, `carry`).
+#[inline(always)]
+fn compensated_add(sum: &mut f64, carry: &mut f64, v: f64) {
+    let t = *sum + v;
+    // The larger and the smaller term chosen by a select rather than a branch (the same
+    // operations; a sum that changes sign made the branch unpredictable).
+    let (big, small) = if sum.abs() >= v.abs() { (*sum, v) } else { (v, *sum) };
+    *carry += (big - t) + small;
+    *sum = t;
+}
+
 impl Sum {
     #[inline]
     pub fn add(&mut self, v: f64) {
-        let t = self.sum + v;
-        // The larger and the smaller term chosen by a select rather than a branch (the same
-        // operations; a sum that changes sign made the branch unpredictable).
-        let (big, small) = if self.sum.abs() >= v.abs() { (self.sum, v) } else { (v, self.sum) };
-        self.carry += (big - t) + small;
-        self.sum = t;
+        compensated_add(&mut self.sum, &mut self.carry, v);
     }
 
     pub fn value(&self) -> f64 {
@@ -66,24 +72,41 @@ impl std::iter::FromIterator<f64> for Sum {
 /// not depend on the number of threads.
 const CHUNK: usize = 2048;
 
-/// `K` compensated sums over `0..n` of the terms `terms(i, &mut out)` adds to `out`, in
-/// parallel chunks combined in order.
-pub fn ordered_sums<const K: usize>(n: usize, terms: impl Fn(usize, &mut [Sum; K]) + Sync) -> [f64; K] {
-    let partials: Vec<[Sum; K]> = (0..n.div_ceil(CHUNK))
+/// K compensated sums side by side, lane j a [`Sum`]: the same operations as K separate
+/// ones, laid out so that the compiler adds the lanes in vector registers.
+#[derive(Clone, Copy)]
+struct Lanes<const K: usize> {
+    sum: [f64; K],
+    carry: [f64; K],
+}
+
+impl<const K: usize> Lanes<K> {
+    #[inline(always)]
+    fn add(&mut self, v: [f64; K]) {
+        for j in 0..K {
+            compensated_add(&mut self.sum[j], &mut self.carry[j], v[j]);
+        }
+    }
+}
+
+/// `K` compensated sums over `0..n` of the terms `terms(i)`, in parallel chunks combined in
+/// order.
+pub fn ordered_sums<const K: usize>(n: usize, terms: impl Fn(usize) -> [f64; K] + Sync) -> [f64; K] {
+    let partials: Vec<Lanes<K>> = (0..n.div_ceil(CHUNK))
         .into_par_iter()
         .map(|k| {
-            let mut s = [Sum::default(); K];
+            let mut s = Lanes { sum: [0.0; K], carry: [0.0; K] };
             for i in k * CHUNK..((k + 1) * CHUNK).min(n) {
-                terms(i, &mut s);
+                s.add(terms(i));
             }
             s
         })
         .collect();
     let mut total = [Sum::default(); K];
     for p in &partials {
-        for (t, s) in total.iter_mut().zip(p) {
-            t.add(s.sum);
-            t.add(s.carry);
+        for (j, t) in total.iter_mut().enumerate() {
+            t.add(p.sum[j]);
+            t.add(p.carry[j]);
         }
     }
     total.map(|s| s.value())
@@ -92,36 +115,28 @@ pub fn ordered_sums<const K: usize>(n: usize, terms: impl Fn(usize, &mut [Sum; K
 /// Totals of the grid state: vertex momentum and kinetic energy, cell internal and magnetic
 /// energy, potential energy of the vertex masses, volume-integrated B (ordered parallel sums).
 pub fn grid_totals(mesh: &Mesh, geom: &Geometry, grid: &GridState, physics: &Physics) -> Totals {
-    let [px, py, pz, e_kin, e_pot] = ordered_sums(grid.vmass.len(), |v, s: &mut [Sum; 5]| {
+    // Without gravity the potential energy's terms are +0.0, which leave its sum at +0.0.
+    let [px, py, pz, e_kin, e_pot] = ordered_sums(grid.vmass.len(), |v| {
         let m = grid.vmass[v];
         let u = grid.u.get(v);
-        for d in 0..3 {
-            s[d].add(m * u[d]);
-        }
-        s[3].add(0.5 * m * (u[0] * u[0] + u[1] * u[1] + u[2] * u[2]));
-        if let Some(g) = physics.gravity {
-            s[4].add(-m * (g[0] * mesh.x[v] + g[1] * mesh.y[v]));
-        }
+        let e_pot = physics.gravity.map_or(0.0, |g| -m * (g[0] * mesh.x[v] + g[1] * mesh.y[v]));
+        [m * u[0], m * u[1], m * u[2], 0.5 * m * (u[0] * u[0] + u[1] * u[1] + u[2] * u[2]), e_pot]
     });
-    let [mass, e_int, e_mag, fx, fy, fz] = ordered_sums(grid.cmass.len(), |c, s: &mut [Sum; 6]| {
+    let [mass, e_int, e_mag, fx, fy, fz] = ordered_sums(grid.cmass.len(), |c| {
         let vol = geom.volume[c];
         let b = grid.b.get(c);
-        s[0].add(grid.cmass[c]);
-        s[1].add(grid.cmass[c] * grid.eint[c]);
-        s[2].add(0.5 * (b[0] * b[0] + b[1] * b[1] + b[2] * b[2]) * vol);
-        for d in 0..3 {
-            s[3 + d].add(b[d] * vol);
-        }
+        let e_mag = 0.5 * (b[0] * b[0] + b[1] * b[1] + b[2] * b[2]) * vol;
+        [grid.cmass[c], grid.cmass[c] * grid.eint[c], e_mag, b[0] * vol, b[1] * vol, b[2] * vol]
     });
     Totals { mass, momentum: [px, py, pz], e_kin, e_int, e_mag, e_pot, flux: [fx, fy, fz] }
 }
 
 /// Enstrophy, the integral of the squared vorticity (Eq. 38), from cell-average gradients.
 pub fn enstrophy(mesh: &Mesh, geom: &Geometry, u: &Vec3Field) -> f64 {
-    let [w2] = ordered_sums(mesh.ncells(), |c, s: &mut [Sum; 1]| {
+    let [w2] = ordered_sums(mesh.ncells(), |c| {
         let g = velocity_gradient(&mesh.topo, geom, c, u);
         let w = g[1][0] - g[0][1];
-        s[0].add(w * w * geom.volume[c]);
+        [w * w * geom.volume[c]]
     });
     w2
 }

@@ -29,7 +29,7 @@ use crate::transfer::{
 };
 use flipmhd::backend::{Backend, BackendArrays, Ctx, Method, Moved, ParticleArrays};
 use flipmhd::checkpoint::{decode, encode};
-use flipmhd::diagnostics::{ordered_sums, Sum, Totals};
+use flipmhd::diagnostics::{ordered_sums, Totals};
 use flipmhd::error::{InputError, Place, Trouble};
 use flipmhd::mesh::Mesh;
 use flipmhd::quadrature::integrate_initial;
@@ -543,26 +543,18 @@ impl Backend for Flip {
     fn totals(&self, ctx: &Ctx, grid: &GridState) -> Totals {
         let p = &self.particles;
         let g = ctx.physics.gravity;
-        let [mass, px, py, pz, e_kin, e_int, fx, fy, fz, e_pot] = ordered_sums(p.len(), |k, s: &mut [Sum; 10]| {
+        // Without gravity the potential energy's terms are +0.0, which leave its sum at +0.0.
+        let [mass, px, py, pz, e_kin, e_int, fx, fy, fz, e_pot] = ordered_sums(p.len(), |k| {
             let m = p.mass[k];
             let u = [p.ux[k], p.uy[k], p.uz[k]];
-            s[0].add(m);
-            for d in 0..3 {
-                s[1 + d].add(m * u[d]);
-            }
-            s[4].add(0.5 * m * (u[0] * u[0] + u[1] * u[1] + u[2] * u[2]));
-            s[5].add(m * p.eint[k]);
-            s[6].add(p.mux[k]);
-            s[7].add(p.muy[k]);
-            s[8].add(p.muz[k]);
-            if let Some(g) = g {
-                s[9].add(-m * (g[0] * p.x[k] + g[1] * p.y[k]));
-            }
+            let e_kin = 0.5 * m * (u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
+            let e_pot = g.map_or(0.0, |g| -m * (g[0] * p.x[k] + g[1] * p.y[k]));
+            [m, m * u[0], m * u[1], m * u[2], e_kin, m * p.eint[k], p.mux[k], p.muy[k], p.muz[k], e_pot]
         });
         let volume = &ctx.geom.volume;
-        let [e_mag] = ordered_sums(grid.cmass.len(), |c, s: &mut [Sum; 1]| {
+        let [e_mag] = ordered_sums(grid.cmass.len(), |c| {
             let b = grid.b.get(c);
-            s[0].add(0.5 * (b[0] * b[0] + b[1] * b[1] + b[2] * b[2]) * volume[c]);
+            [0.5 * (b[0] * b[0] + b[1] * b[1] + b[2] * b[2]) * volume[c]]
         });
         Totals { mass, momentum: [px, py, pz], e_kin, e_int, e_mag, e_pot, flux: [fx, fy, fz] }
     }
