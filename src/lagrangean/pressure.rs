@@ -23,13 +23,13 @@ pub use crate::scene::file::PressureSolve;
 use crate::solvers::gauss_seidel::{GaussSeidel, Grid};
 use crate::solvers::{grid_dissection, CgReport, FactorSize, NotPositiveDefinite, Pattern, SparseCholesky};
 use crate::state::Vec3Field;
+use rayon::prelude::*;
 use std::sync::Arc;
 
 pub struct PressureSystem {
     topo: Arc<Topology>,
-    /// For each vertex, the value positions of the (incident cell, incident cell) pairs.
-    element: Vec<[[usize; 4]; 4]>,
-    diagonal: Vec<usize>,
+    /// The terms of every value of the matrix.
+    terms: Terms,
     solver: SparseCholesky,
     rhs: Vec<f64>,
     how: PressureSolve,
@@ -39,7 +39,63 @@ pub struct PressureSystem {
     smoother: Option<GaussSeidel>,
 }
 
-const NONE: usize = usize::MAX;
+/// Matrix values at least this many are assembled in parallel (the same arithmetic either way).
+const PARALLEL_VALUES: usize = 16384;
+
+/// One term dt / m_v (a_kv . a_lv) of a value of dt D M^-1 D^T: the vertex v and its two
+/// (incident cell, corner) pairs k and l.
+#[derive(Clone, Copy, Debug)]
+struct Term {
+    vertex: u32,
+    cells: [u32; 2],
+    corners: [u8; 2],
+}
+
+/// The terms of each matrix value (`terms[start[e]..start[e + 1]]` for value e) in the order
+/// of a scatter over the vertices, and the cell whose K'^-1 the value starts from (diagonal
+/// values; `u32::MAX` for the others): each value is summed on its own, in parallel, with the
+/// bits of the scatter.
+#[derive(Clone, Debug)]
+struct Terms {
+    start: Vec<u32>,
+    terms: Vec<Term>,
+    diagonal_of: Vec<u32>,
+}
+
+impl Terms {
+    fn new(topo: &Topology, pattern: &Pattern) -> Terms {
+        let nnz = pattern.nnz();
+        let mut by_value: Vec<(usize, Term)> = Vec::new();
+        for (v, inc) in topo.vertex_cells.iter().enumerate() {
+            for k in 0..inc.len {
+                for l in 0..inc.len {
+                    if inc.cell[k] >= inc.cell[l] {
+                        let term = Term {
+                            vertex: v as u32,
+                            cells: [inc.cell[k] as u32, inc.cell[l] as u32],
+                            corners: [inc.corner[k] as u8, inc.corner[l] as u8],
+                        };
+                        by_value.push((pattern.position(inc.cell[k], inc.cell[l]), term));
+                    }
+                }
+            }
+        }
+        // A stable sort keeps each value's terms in the scatter's order.
+        by_value.sort_by_key(|&(e, _)| e);
+        let mut start = vec![0u32; nnz + 1];
+        for &(e, _) in &by_value {
+            start[e + 1] += 1;
+        }
+        for e in 0..nnz {
+            start[e + 1] += start[e];
+        }
+        let mut diagonal_of = vec![u32::MAX; nnz];
+        for c in 0..topo.ncells() {
+            diagonal_of[pattern.position(c, c)] = c as u32;
+        }
+        Terms { start, terms: by_value.into_iter().map(|(_, t)| t).collect(), diagonal_of }
+    }
+}
 
 /// Relative residual ||b - A p*|| / ||b|| at which the preconditioned iteration stops: that of
 /// the direct solve is 1e-16 to 1e-15 here, and 32 eps keeps the increments below the
@@ -136,29 +192,13 @@ impl PressureSystem {
             }
         }
         let pattern = Pattern::from_entries(nc, entries);
-        let element = topo
-            .vertex_cells
-            .iter()
-            .map(|inc| {
-                let mut e = [[NONE; 4]; 4];
-                for k in 0..inc.len {
-                    for l in 0..inc.len {
-                        if inc.cell[k] >= inc.cell[l] {
-                            e[k][l] = pattern.position(inc.cell[k], inc.cell[l]);
-                        }
-                    }
-                }
-                e
-            })
-            .collect();
-        let diagonal = (0..nc).map(|c| pattern.position(c, c)).collect();
+        let terms = Terms::new(&topo, &pattern);
         let grid = Grid { extent: topo.axes.map(|a| a.cells), periodic: topo.axes.map(|a| a.periodic) };
         let smoother = (how == PressureSolve::Reuse).then(|| GaussSeidel::new(&pattern, grid));
         PressureSystem {
             smoother,
             solver: SparseCholesky::with_order(pattern, order),
-            element,
-            diagonal,
+            terms,
             rhs: vec![0.0; nc],
             how,
             plan: Plan::default(),
@@ -275,32 +315,31 @@ impl PressureSystem {
 
     /// The matrix K'^-1 + dt D M^-1 D^T of the current geometry and stiffness.
     pub fn assemble(&mut self, geom: &Geometry, dt: f64, stiffness: &[f64], vmass: &[f64]) {
-        let topo = &self.topo;
-        let values = &mut self.solver.values;
-        values.fill(0.0);
-        for c in 0..topo.ncells() {
-            values[self.diagonal[c]] = 1.0 / stiffness[c];
-        }
-        for (v, inc) in topo.vertex_cells.iter().enumerate() {
-            let fix = topo.constraint[v].fix;
-            let e = &self.element[v];
-            let w = dt / vmass[v];
-            for k in 0..inc.len {
-                let ak = geom.corner[inc.cell[k]][inc.corner[k]];
-                for l in 0..inc.len {
-                    if e[k][l] == NONE {
-                        continue;
+        let (topo, t) = (&self.topo, &self.terms);
+        let value = |(e, out): (usize, &mut f64)| {
+            let c = t.diagonal_of[e];
+            let mut sum = if c != u32::MAX { 1.0 / stiffness[c as usize] } else { 0.0 };
+            for term in &t.terms[t.start[e] as usize..t.start[e + 1] as usize] {
+                let v = term.vertex as usize;
+                let fix = topo.constraint[v].fix;
+                let w = dt / vmass[v];
+                let ak = geom.corner[term.cells[0] as usize][term.corners[0] as usize];
+                let al = geom.corner[term.cells[1] as usize][term.corners[1] as usize];
+                let mut s = 0.0;
+                for d in 0..2 {
+                    if !fix[d] {
+                        s += ak[d] * al[d];
                     }
-                    let al = geom.corner[inc.cell[l]][inc.corner[l]];
-                    let mut s = 0.0;
-                    for d in 0..2 {
-                        if !fix[d] {
-                            s += ak[d] * al[d];
-                        }
-                    }
-                    values[e[k][l]] += w * s;
                 }
+                sum += w * s;
             }
+            *out = sum;
+        };
+        let values = &mut self.solver.values;
+        if values.len() >= PARALLEL_VALUES {
+            values.par_iter_mut().enumerate().for_each(value);
+        } else {
+            values.iter_mut().enumerate().for_each(value);
         }
     }
 }
