@@ -103,17 +103,25 @@ impl GaussSeidel {
     /// Take the matrix from its lower-triangle values (in the pattern's order) and return the
     /// largest off-diagonal absolute row sum relative to the diagonal.
     pub fn update(&mut self, lower: &[f64]) -> f64 {
-        for (v, &s) in self.values.iter_mut().zip(&self.source) {
-            *v = lower[s as usize];
+        let (row_ptr, source) = (&self.row_ptr, &self.source);
+        let values = SharedRow(self.values.as_mut_ptr());
+        let row = |(r, inverse): (usize, &mut f64)| {
+            let (first, end) = (row_ptr[r], row_ptr[r + 1]);
+            // SAFETY: the rows' value ranges are disjoint and inside `values` (row_ptr).
+            let a = unsafe { std::slice::from_raw_parts_mut(values.ptr().add(first), end - first) };
+            for (v, &s) in a.iter_mut().zip(&source[first..end]) {
+                *v = lower[s as usize];
+            }
+            *inverse = 1.0 / a[0];
+            let off: f64 = a[1..].iter().map(|v| v.abs()).sum();
+            off / a[0]
+        };
+        // A maximum does not depend on the order of evaluation: the same bits either way.
+        if self.rows() >= PARALLEL_ROWS {
+            self.inverse_diagonal.par_iter_mut().enumerate().map(row).reduce(|| 0.0, f64::max)
+        } else {
+            self.inverse_diagonal.iter_mut().enumerate().map(row).fold(0.0, f64::max)
         }
-        let mut dominance = 0.0f64;
-        for r in 0..self.rows() {
-            let (first, end) = (self.row_ptr[r], self.row_ptr[r + 1]);
-            self.inverse_diagonal[r] = 1.0 / self.values[first];
-            let off: f64 = self.values[first + 1..end].iter().map(|v| v.abs()).sum();
-            dominance = dominance.max(off / self.values[first]);
-        }
-        dominance
     }
 
     /// The sum over the off-diagonal entries of row r of a_rc x_c, x_c = `x(c)`.
@@ -186,10 +194,12 @@ impl GaussSeidel {
     }
 }
 
-/// The unknowns shared by the workers of one colour (see [`GaussSeidel::sweep`]).
+/// The unknowns shared by the workers of one colour (see [`GaussSeidel::sweep`]), or the
+/// values shared by the rows of [`GaussSeidel::update`].
 #[derive(Clone, Copy)]
 struct SharedRow(*mut f64);
-// SAFETY: the workers of a colour write disjoint rows and read only rows of other colours.
+// SAFETY: the workers of a colour write disjoint rows and read only rows of other colours; the
+// rows of an update write disjoint value ranges.
 unsafe impl Send for SharedRow {}
 unsafe impl Sync for SharedRow {}
 

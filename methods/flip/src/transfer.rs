@@ -214,6 +214,10 @@ impl<const N: usize> Accumulator<'_, N> {
     }
 }
 
+/// Targets from which a scatter's sums are copied out in parallel: below, a copy (tens of
+/// microseconds) costs less than waking the other thread.
+const PARALLEL_COPY: usize = 1 << 16;
+
 /// Scatter particle contributions: for each source cell, `visit(cell, acc)` adds to `acc`
 /// for every grid point its particles touch; `spacing` separates the cells of a colour
 /// class so that their targets are disjoint. `row(j)` runs before the cells of row j.
@@ -241,7 +245,12 @@ fn scatter<const N: usize>(
         }
     }
     for (k, o) in out.into_iter().enumerate() {
-        o.par_iter_mut().enumerate().for_each(|(c, v)| *v = buf[N * c + k]);
+        let copy = |(c, v): (usize, &mut f64)| *v = buf[N * c + k];
+        if targets >= PARALLEL_COPY {
+            o.par_iter_mut().enumerate().for_each(copy);
+        } else {
+            o.iter_mut().enumerate().for_each(copy);
+        }
     }
     scratch.buf = buf;
 }
