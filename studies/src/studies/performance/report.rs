@@ -3,7 +3,7 @@
 use super::analysis::{error_of, Findings, Machine, PhaseTable, Row, Target, PHASE_ROWS, QUIET_LOAD};
 use super::plan::{Family, Method};
 use super::reference as r;
-use crate::study::format::{fixed, sci};
+use crate::study::format::{fixed, measured, sci};
 use crate::study::{Agreement, Claim, Section, Table};
 use flipmhd::simulation::Phase;
 
@@ -67,7 +67,7 @@ fn intro(f: &Findings) -> String {
          records its wall time, its process CPU time (all threads, user + system, from getrusage), the load average at its \
          start and end, its thread count and its commit (`cases.csv`). Commit{}: {}. **Load average over the cases: {} to {}**; {}. \
          The 2-thread cases' process CPU time over their wall time is {} on average ({}). \
-         The load average includes this study's own 1 or 2 threads. Times per step are means over the timed steps with their standard errors. (The framework's cost table at the end \
+         The load average includes this study's own 1 or 2 threads. Times per step are means over the timed steps with their standard errors. A value below twice its standard error is printed as its bound, < |value| + 2 se. (The framework's cost table at the end \
          lists the thread pool of the process that ran the cases; each case ran on its own pool, whose size is in the tables \
          here.)\n\n",
         if m.commits.len() == 1 { "" } else { "s" },
@@ -247,7 +247,7 @@ fn scaling_text(f: &Findings) -> String {
         .exponents
         .iter()
         .map(|e| {
-            let fit = e.fit.map_or("n/a".into(), |l| format!("{} ± {}", fixed(l.slope, 3), fixed(l.slope_se, 3)));
+            let fit = e.fit.map_or("n/a".into(), |l| measured(l.slope, l.slope_se));
             format!("{} on {} thread{}: {fit}", e.method.key().to_uppercase(), e.threads, if e.threads == 1 { "" } else { "s" })
         })
         .collect();
@@ -294,10 +294,10 @@ fn scaling_table(f: &Findings) -> Table {
                     r.particles.to_string(),
                     tr.to_string(),
                     r.steps.to_string(),
-                    format!("{} ± {}", ms(r.step_s.value), ms(r.step_s.se)),
-                    format!("{} ± {}", fixed(r.throughput.value / 1e6, 2), fixed(r.throughput.se / 1e6, 2)),
+                    measured(1e3 * r.step_s.value, 1e3 * r.step_s.se),
+                    measured(r.throughput.value / 1e6, r.throughput.se / 1e6),
                     fixed(r.cpu_over_wall, 2),
-                    s.map_or("".into(), |s| format!("{} ± {}", fixed(s.speedup.value, 2), fixed(s.speedup.se, 2))),
+                    s.map_or("".into(), |s| measured(s.speedup.value, s.speedup.se)),
                     s.map_or("".into(), |s| if s.bits_equal { "yes".into() } else { "NO".into() }),
                     format!("{} / {}", fixed(r.load_start, 2), fixed(r.load_end, 2)),
                 ]);
@@ -317,14 +317,14 @@ fn eddy_table(f: &Findings) -> Table {
             f.rows
                 .iter()
                 .find(|x| x.family == e.family && x.method == m && x.threads == e.threads)
-                .map_or("n/a".into(), |x| format!("{} ± {}", ms(x.step_s.value), ms(x.step_s.se)))
+                .map_or("n/a".into(), |x| measured(1e3 * x.step_s.value, 1e3 * x.step_s.se))
         };
         t = t.row([
             frame.to_string(),
             e.threads.to_string(),
             step(Method::Flip),
             step(Method::Ppm),
-            format!("{} ± {}", fixed(e.ratio.value, 3), fixed(e.ratio.se, 3)),
+            measured(e.ratio.value, e.ratio.se),
             format!("<= {}", r::TARGET_EDDY_RATIO),
             r::PAPER_EDDY_RATIO.to_string(),
             before.to_string(),
@@ -444,11 +444,9 @@ fn claims(f: &Findings) -> Vec<Claim> {
         statement: "FLIP's cost per step over PPM's (\"PLUTO\") on the 50 x 50 eddy".into(),
         paper: r::PAPER_EDDY_RATIO.to_string(),
         flip: format!(
-            "stationary {} ± {}, moving {} ± {} (2 threads)",
-            fixed(st.ratio.value, 3),
-            fixed(st.ratio.se, 3),
-            fixed(mv.ratio.value, 3),
-            fixed(mv.ratio.se, 3)
+            "stationary {}, moving {} (2 threads)",
+            measured(st.ratio.value, st.ratio.se),
+            measured(mv.ratio.value, mv.ratio.se)
         ),
         ppm: "1 (the unit)".into(),
         agree: if cheaper { Agreement::No } else { Agreement::Yes },
