@@ -13,7 +13,7 @@ fn main() {
     };
     let method = if a[2] == "ppm" { Method::Ppm } else { Method::Flip };
     let steps = a.get(5).map(|s| s.parse().expect("steps"));
-    let case = Case { family, method, n: a[3].parse().expect("n"), threads: a[4].parse().expect("threads"), steps, quick: false };
+    let case = Case { family, method, n: a[3].parse().expect("n"), threads: a[4].parse().expect("threads"), steps, quick: false, round: 0 };
     let r = run_case(&case, false).expect("run");
     let per = |s: f64| 1e3 * s / r.steps as f64;
     print!("wall {:.3} s {} steps {:.3} ms/step |", r.wall_s, r.steps, per(r.wall_s));

@@ -28,7 +28,7 @@ fn the_exponent_fit_recovers_a_known_slope_from_synthetic_timings() {
 
 #[test]
 fn bad_cases_are_refused_with_one_line_and_exit_status_2() {
-    let good = Case { family: Family::Scaling, method: Method::Flip, n: 16, threads: 1, steps: Some(2), quick: true };
+    let good = Case { family: Family::Scaling, method: Method::Flip, n: 16, threads: 1, steps: Some(2), quick: true, round: 0 };
     assert!(check(&good).is_ok());
     for bad in [
         Case { threads: 0, ..good.clone() },
@@ -113,12 +113,19 @@ fn performance_quick() {
     assert!(phases >= 0.8 * wall, "phases {phases} s of {wall} s");
 
     // 1 and 2 threads: the same bits for every pair of the plan.
-    assert_eq!(f.speedups.len(), 8, "scaling and eddy pairs");
+    assert_eq!(f.speedups.len(), 4 + 4 * 2, "scaling pairs, and the eddy pairs of each of the quick plan's two rounds");
     assert!(
         f.speedups.iter().all(|s| s.bits_equal),
         "{:?}",
         f.speedups.iter().filter(|s| !s.bits_equal).map(|s| (s.family, s.method, s.n)).collect::<Vec<_>>()
     );
+
+    // The eddy's FLIP over PPM: both frames on 1 and 2 threads, each the mean over the two
+    // rounds with an error from their spread.
+    assert_eq!(f.eddy.len(), 4);
+    for e in &f.eddy {
+        assert!(e.rounds == 2 && e.ratio.value > 0.0 && e.ratio.se.is_finite() && e.flip_step_s.se.is_finite(), "{e:?}");
+    }
 
     // Accuracy: the loop keeps a fraction of its energy; the wave's error is small.
     for r in &f.rows {

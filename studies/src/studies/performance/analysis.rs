@@ -47,6 +47,8 @@ pub struct Row {
     pub method: Method,
     pub n: usize,
     pub threads: usize,
+    /// The round of a repeated case (0 for the others).
+    pub round: usize,
     pub cells: usize,
     pub particles: usize,
     pub steps: usize,
@@ -114,12 +116,18 @@ pub struct Speedup {
     pub bits_equal: bool,
 }
 
-/// FLIP over PPM time per step on the eddy.
+/// FLIP over PPM time per step on the eddy, over the rounds in which both ran.
 #[derive(Clone, Debug, Serialize)]
 pub struct EddyRatio {
     pub family: Family,
     pub threads: usize,
+    pub rounds: usize,
+    /// The mean of the rounds' ratios with its standard error between rounds (with one round,
+    /// the ratio of the one pair with the steps' errors).
     pub ratio: Est,
+    /// Each method's time per step, the mean over the rounds (the same errors).
+    pub flip_step_s: Est,
+    pub ppm_step_s: Est,
 }
 
 /// Wall (and CPU) time a method's ladder needs to reach an error level.
@@ -225,6 +233,7 @@ fn row(d: &Done<Case, CaseResult>) -> Row {
         method: c.method,
         n: c.n,
         threads: x.threads,
+        round: c.round,
         cells: x.cells,
         particles: x.particles,
         steps: x.steps,
@@ -314,7 +323,9 @@ fn speedups(rows: &[Row]) -> Vec<Speedup> {
     rows.iter()
         .filter(|r| r.threads == 1)
         .filter_map(|one| {
-            let two = rows.iter().find(|r| r.threads == 2 && r.family == one.family && r.method == one.method && r.n == one.n)?;
+            let two = rows
+                .iter()
+                .find(|r| r.threads == 2 && r.family == one.family && r.method == one.method && r.n == one.n && r.round == one.round)?;
             Some(Speedup {
                 family: one.family,
                 method: one.method,
@@ -330,10 +341,28 @@ fn eddy_ratios(f: &Findings) -> Vec<EddyRatio> {
     let mut out = Vec::new();
     for family in [Family::Eddy, Family::EddyMoving] {
         for threads in [1, 2] {
-            let pair = |m| f.rows.iter().find(|r| r.family == family && r.method == m && r.threads == threads);
-            if let (Some(a), Some(b)) = (pair(Method::Flip), pair(Method::Ppm)) {
-                out.push(EddyRatio { family, threads, ratio: Est::ratio(a.step_s, b.step_s) });
-            }
+            let of = |m: Method, round: usize| f.rows.iter().find(|r| r.family == family && r.method == m && r.threads == threads && r.round == round);
+            let mut rounds: Vec<usize> = f.rows.iter().filter(|r| r.family == family && r.threads == threads).map(|r| r.round).collect();
+            rounds.sort_unstable();
+            rounds.dedup();
+            let pairs: Vec<(&Row, &Row)> = rounds.iter().filter_map(|&k| Some((of(Method::Flip, k)?, of(Method::Ppm, k)?))).collect();
+            let ratio = match pairs.as_slice() {
+                [] => continue,
+                [(a, b)] => Est::ratio(a.step_s, b.step_s),
+                _ => Est::mean(&pairs.iter().map(|(a, b)| a.step_s.value / b.step_s.value).collect::<Vec<_>>()),
+            };
+            let mean_step = |pick: fn(&(&Row, &Row)) -> Est| match pairs.as_slice() {
+                [one] => pick(one),
+                _ => Est::mean(&pairs.iter().map(|p| pick(p).value).collect::<Vec<_>>()),
+            };
+            out.push(EddyRatio {
+                family,
+                threads,
+                rounds: pairs.len(),
+                ratio,
+                flip_step_s: mean_step(|p| p.0.step_s),
+                ppm_step_s: mean_step(|p| p.1.step_s),
+            });
         }
     }
     out

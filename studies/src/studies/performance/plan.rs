@@ -105,13 +105,23 @@ pub struct Case {
     pub steps: Option<usize>,
     /// The plan the case belongs to (the quick plan's records never pass for the full one's).
     pub quick: bool,
+    /// The round of a repeated case (the eddy's FLIP and PPM runs alternate in [`EDDY_ROUNDS`]
+    /// rounds); 0 for the others.
+    #[serde(default)]
+    pub round: usize,
 }
 
+/// Rounds of the eddy cases: FLIP and PPM run one after the other in each, so that their ratio
+/// is taken between runs in the same window and its error is the spread between rounds (the
+/// host's speed wanders by up to ~25% between runs, far more than the steps of one run vary).
+pub const EDDY_ROUNDS: usize = 5;
+
 impl StudyCase for Case {
-    /// "scaling_flip_n256_2t", "quick_field_loop_ppm_n32_2t".
+    /// "scaling_flip_n256_2t", "quick_field_loop_ppm_n32_2t", "eddy_ppm_n50_1t_r3".
     fn id(&self) -> String {
         let q = if self.quick { "quick_" } else { "" };
-        format!("{q}{}_{}_n{}_{}t", self.family.key(), self.method.key(), self.n, self.threads)
+        let r = if self.round > 0 { format!("_r{}", self.round) } else { String::new() };
+        format!("{q}{}_{}_n{}_{}t{r}", self.family.key(), self.method.key(), self.n, self.threads)
     }
 }
 
@@ -177,16 +187,18 @@ pub fn plan(options: &Options) -> Vec<Case> {
     for &method in &methods {
         for &n in sizes {
             for threads in [1, 2] {
-                cases.push(Case { family: Family::Scaling, method, n, threads, steps: Some(scaling_steps(n)), quick });
+                cases.push(Case { family: Family::Scaling, method, n, threads, steps: Some(scaling_steps(n)), quick, round: 0 });
             }
         }
     }
-    let eddy_steps = if quick { 3 } else { 200 };
-    for family in [Family::Eddy, Family::EddyMoving] {
-        for &method in &methods {
+    let (eddy_steps, rounds) = if quick { (3, 2) } else { (200, EDDY_ROUNDS) };
+    for round in 0..rounds {
+        for family in [Family::Eddy, Family::EddyMoving] {
             for threads in [1, 2] {
-                let n = if quick { 16 } else { 50 };
-                cases.push(Case { family, method, n, threads, steps: Some(eddy_steps), quick });
+                for &method in &methods {
+                    let n = if quick { 16 } else { 50 };
+                    cases.push(Case { family, method, n, threads, steps: Some(eddy_steps), quick, round });
+                }
             }
         }
     }
@@ -194,9 +206,9 @@ pub fn plan(options: &Options) -> Vec<Case> {
     for family in [Family::FieldLoop, Family::AlfvenOblique] {
         for &method in &methods {
             for &n in ladder {
-                cases.push(Case { family, method, n, threads: 2, steps: None, quick });
+                cases.push(Case { family, method, n, threads: 2, steps: None, quick, round: 0 });
                 if family == Family::FieldLoop {
-                    cases.push(Case { family: Family::FieldLoopDirect, method, n, threads: 2, steps: None, quick });
+                    cases.push(Case { family: Family::FieldLoopDirect, method, n, threads: 2, steps: None, quick, round: 0 });
                 }
             }
         }

@@ -1,7 +1,7 @@
 //! The performance study's REPORT.md section, its claim and its data tables.
 
-use super::analysis::{error_of, Findings, Machine, PhaseTable, Row, Target, PHASE_ROWS, QUIET_LOAD};
-use super::plan::{Family, Method};
+use super::analysis::{error_of, Est, Findings, Machine, PhaseTable, Row, Target, PHASE_ROWS, QUIET_LOAD};
+use super::plan::{Family, Method, EDDY_ROUNDS};
 use super::reference as r;
 use crate::study::format::{fixed, measured, sci};
 use crate::study::{Agreement, Claim, Section, Table};
@@ -21,6 +21,7 @@ pub fn report(f: &Findings) -> Section {
         scaling_text(f),
         scaling_table(f).markdown(),
         "\n## FLIP over PPM on the eddy (50 x 50; 16 x 16 in the quick plan)\n\n".into(),
+        eddy_text(),
         eddy_table(f).markdown(),
         "\n## Time to accuracy\n\n".into(),
         accuracy_text(),
@@ -307,23 +308,30 @@ fn scaling_table(f: &Findings) -> Table {
     t
 }
 
+fn eddy_text() -> String {
+    format!(
+        "FLIP and PPM run one after the other in each of {EDDY_ROUNDS} rounds (2 in the quick plan), 200 timed steps each after \
+         a warm-up step (3 in the quick plan). A round's ratio is taken between runs seconds apart, and the table gives the mean \
+         of the rounds' ratios and of their times per step, with standard errors from the spread between rounds. The host's \
+         speed wanders by up to about 25% between runs, far more than the steps of one run vary, so the within-run errors of a \
+         single pair understate the ratio's uncertainty: single pairs of the same code path gave 1.578 ± 0.018 (stationary) and \
+         1.551 ± 0.018 (moving) in session 6, and 1.379 ± 0.054 and 1.849 ± 0.032 in the first run of session 7.\n\n"
+    )
+}
+
 fn eddy_table(f: &Findings) -> Table {
-    let mut t =
-        Table::new(["frame", "threads", "FLIP ms a step", "PPM ms a step", "FLIP / PPM", "target", "the paper", "before (issue 12)"]);
+    let header = ["frame", "threads", "rounds", "FLIP ms a step", "PPM ms a step", "FLIP / PPM", "target", "the paper", "before (issue 12)"];
+    let mut t = Table::new(header);
     for e in &f.eddy {
         let (frame, before) =
             if e.family == Family::Eddy { ("stationary", r::BEFORE_EDDY_RATIO[0]) } else { ("moving", r::BEFORE_EDDY_RATIO[1]) };
-        let step = |m| {
-            f.rows
-                .iter()
-                .find(|x| x.family == e.family && x.method == m && x.threads == e.threads)
-                .map_or("n/a".into(), |x| measured(1e3 * x.step_s.value, 1e3 * x.step_s.se))
-        };
+        let step = |s: Est| measured(1e3 * s.value, 1e3 * s.se);
         t = t.row([
             frame.to_string(),
             e.threads.to_string(),
-            step(Method::Flip),
-            step(Method::Ppm),
+            e.rounds.to_string(),
+            step(e.flip_step_s),
+            step(e.ppm_step_s),
             measured(e.ratio.value, e.ratio.se),
             format!("<= {}", r::TARGET_EDDY_RATIO),
             r::PAPER_EDDY_RATIO.to_string(),
