@@ -23,6 +23,7 @@ pub fn report(f: &Findings) -> Section {
         "\n## FLIP over PPM on the eddy (50 x 50; 16 x 16 in the quick plan)\n\n".into(),
         eddy_text(),
         eddy_table(f).markdown(),
+        eddy_best_text(f),
         "\n## Time to accuracy\n\n".into(),
         accuracy_text(),
         ladder_table(f).markdown(),
@@ -319,6 +320,37 @@ fn eddy_text() -> String {
     )
 }
 
+/// FLIP over PPM with each method at its faster thread count: on so small a mesh a second
+/// thread can cost more than it gives, and a ratio at a fixed count would then credit one
+/// method with the other's overhead.
+fn eddy_best_text(f: &Findings) -> String {
+    let mut parts = Vec::new();
+    for (family, frame) in [(Family::Eddy, "stationary"), (Family::EddyMoving, "moving")] {
+        let of = |pick: fn(&super::analysis::EddyRatio) -> Est| {
+            f.eddy.iter().filter(|e| e.family == family).map(|e| (pick(e), e.threads)).min_by(|a, b| a.0.value.total_cmp(&b.0.value))
+        };
+        let (Some((flip, tf)), Some((ppm, tp))) = (of(|e| e.flip_step_s), of(|e| e.ppm_step_s)) else { continue };
+        let ratio = Est::ratio(flip, ppm);
+        let threads = |t: usize| format!("{t} thread{}", if t == 1 { "" } else { "s" });
+        parts.push(format!(
+            "{frame}: FLIP {} ms on {}, PPM {} ms on {}, ratio {}",
+            measured(1e3 * flip.value, 1e3 * flip.se),
+            threads(tf),
+            measured(1e3 * ppm.value, 1e3 * ppm.se),
+            threads(tp),
+            measured(ratio.value, ratio.se)
+        ));
+    }
+    if parts.is_empty() {
+        return String::new();
+    }
+    format!(
+        "\nEach method at its faster thread count (on a 50 x 50 mesh a second thread can cost a method more than it gives, \
+         and a ratio at one thread count then counts that overhead against one of them): {}.\n",
+        parts.join("; ")
+    )
+}
+
 fn eddy_table(f: &Findings) -> Table {
     let header = ["frame", "threads", "rounds", "FLIP ms a step", "PPM ms a step", "FLIP / PPM", "target", "the paper", "before (issue 12)"];
     let mut t = Table::new(header);
@@ -379,13 +411,15 @@ fn pressure_text() -> String {
      preconditioned with a symmetric four-colour Gauss-Seidel sweep and no factor; elsewhere (the eddy) with the factor of \
      an earlier step's matrix, refactorising when a solve needs more than 4 iterations. The uniform flow of the scaling \
      cases solves it directly (a numeric factorisation every step), because there the iteration would start at its answer. \
-     Counts over each whole run (start and warm-up included); the iterations are of either preconditioner:\n\n"
+     Counts over each whole run (start and warm-up included); the iterations are of either preconditioner. The eddy's \
+     rounds solve alike, bit for bit, so only its first round is listed:\n\n"
         .into()
 }
 
 fn pressure_table(f: &Findings) -> Table {
     let mut t = Table::new(["case", "solves", "numeric factorisations", "iterations", "iterations a solve"]);
-    for r in f.rows.iter().filter(|r| r.family != Family::Scaling) {
+    // The rounds of a repeated case solve alike (the same bits): the first round stands for all.
+    for r in f.rows.iter().filter(|r| r.family != Family::Scaling && r.round == 0) {
         if let Some(c) = r.pressure {
             let per = if c.solves > 0 { fixed(c.iterations as f64 / c.solves as f64, 2) } else { "-".into() };
             t = t.row([r.id.clone(), c.solves.to_string(), c.factorisations.to_string(), c.iterations.to_string(), per]);
