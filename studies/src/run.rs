@@ -51,15 +51,32 @@ pub struct Outcome {
     pub summary: serde_json::Value,
 }
 
-/// Commit of the working tree, if it is a git checkout.
+/// Commit of the working tree, if it is a git checkout (else "unknown"), marked "+dirty"
+/// where tracked files outside `reports/` differ from it: the code that runs is then not that
+/// commit's. (A study writes into `reports/` as it goes, which does not count.)
 pub fn commit() -> String {
-    std::process::Command::new("git")
-        .args(["rev-parse", "--short=12", "HEAD"])
-        .output()
-        .ok()
-        .filter(|o| o.status.success())
-        .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_string())
-        .unwrap_or_else(|| "unknown".into())
+    commit_in(Path::new("."))
+}
+
+/// [`commit`] of the checkout holding `dir`.
+pub fn commit_in(dir: &Path) -> String {
+    let git = |args: &[&str]| {
+        std::process::Command::new("git")
+            .arg("-C")
+            .arg(dir)
+            .args(args)
+            .output()
+            .ok()
+            .filter(|o| o.status.success())
+            .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_string())
+    };
+    let Some(head) = git(&["rev-parse", "--short=12", "HEAD"]) else { return "unknown".into() };
+    let changed = git(&["status", "--porcelain", "--untracked-files=no", "--", ":(top,exclude)reports"]);
+    if changed.is_some_and(|c| !c.is_empty()) {
+        format!("{head}+dirty")
+    } else {
+        head
+    }
 }
 
 /// Options of a run.
