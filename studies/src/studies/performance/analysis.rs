@@ -341,28 +341,22 @@ fn eddy_ratios(f: &Findings) -> Vec<EddyRatio> {
     let mut out = Vec::new();
     for family in [Family::Eddy, Family::EddyMoving] {
         for threads in [1, 2] {
-            let of = |m: Method, round: usize| f.rows.iter().find(|r| r.family == family && r.method == m && r.threads == threads && r.round == round);
-            let mut rounds: Vec<usize> = f.rows.iter().filter(|r| r.family == family && r.threads == threads).map(|r| r.round).collect();
-            rounds.sort_unstable();
-            rounds.dedup();
-            let pairs: Vec<(&Row, &Row)> = rounds.iter().filter_map(|&k| Some((of(Method::Flip, k)?, of(Method::Ppm, k)?))).collect();
-            let ratio = match pairs.as_slice() {
-                [] => continue,
-                [(a, b)] => Est::ratio(a.step_s, b.step_s),
-                _ => Est::mean(&pairs.iter().map(|(a, b)| a.step_s.value / b.step_s.value).collect::<Vec<_>>()),
+            let of = |m: Method| f.rows.iter().filter(move |r| r.family == family && r.method == m && r.threads == threads);
+            let pairs: Vec<(&Row, &Row)> =
+                of(Method::Flip).filter_map(|a| Some((a, of(Method::Ppm).find(|b| b.round == a.round)?))).collect();
+            // One pair: its own estimate (the steps' errors); several: the mean over the rounds,
+            // with the error of their spread.
+            let over_rounds = |each: fn(&Row, &Row) -> Est| match pairs.as_slice() {
+                [] => None,
+                [(a, b)] => Some(each(a, b)),
+                _ => Some(Est::mean(&pairs.iter().map(|(a, b)| each(a, b).value).collect::<Vec<_>>())),
             };
-            let mean_step = |pick: fn(&(&Row, &Row)) -> Est| match pairs.as_slice() {
-                [one] => pick(one),
-                _ => Est::mean(&pairs.iter().map(|p| pick(p).value).collect::<Vec<_>>()),
+            let (Some(ratio), Some(flip_step_s), Some(ppm_step_s)) =
+                (over_rounds(|a, b| Est::ratio(a.step_s, b.step_s)), over_rounds(|a, _| a.step_s), over_rounds(|_, b| b.step_s))
+            else {
+                continue;
             };
-            out.push(EddyRatio {
-                family,
-                threads,
-                rounds: pairs.len(),
-                ratio,
-                flip_step_s: mean_step(|p| p.0.step_s),
-                ppm_step_s: mean_step(|p| p.1.step_s),
-            });
+            out.push(EddyRatio { family, threads, rounds: pairs.len(), ratio, flip_step_s, ppm_step_s });
         }
     }
     out

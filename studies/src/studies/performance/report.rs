@@ -250,7 +250,7 @@ fn scaling_text(f: &Findings) -> String {
         .iter()
         .map(|e| {
             let fit = e.fit.map_or("n/a".into(), |l| measured(l.slope, l.slope_se));
-            format!("{} on {} thread{}: {fit}", e.method.key().to_uppercase(), e.threads, if e.threads == 1 { "" } else { "s" })
+            format!("{} on {}: {fit}", e.method.key().to_uppercase(), threads(e.threads))
         })
         .collect();
     let starts: Vec<String> = f
@@ -309,6 +309,11 @@ fn scaling_table(f: &Findings) -> Table {
     t
 }
 
+/// "1 thread", "2 threads".
+fn threads(t: usize) -> String {
+    format!("{t} thread{}", if t == 1 { "" } else { "s" })
+}
+
 fn eddy_text() -> String {
     format!(
         "FLIP and PPM run one after the other in each of {EDDY_ROUNDS} rounds (2 in the quick plan), 200 timed steps each after \
@@ -331,7 +336,6 @@ fn eddy_best_text(f: &Findings) -> String {
         };
         let (Some((flip, tf)), Some((ppm, tp))) = (of(|e| e.flip_step_s), of(|e| e.ppm_step_s)) else { continue };
         let ratio = Est::ratio(flip, ppm);
-        let threads = |t: usize| format!("{t} thread{}", if t == 1 { "" } else { "s" });
         parts.push(format!(
             "{frame}: FLIP {} ms on {}, PPM {} ms on {}, ratio {}",
             measured(1e3 * flip.value, 1e3 * flip.se),
@@ -352,7 +356,8 @@ fn eddy_best_text(f: &Findings) -> String {
 }
 
 fn eddy_table(f: &Findings) -> Table {
-    let header = ["frame", "threads", "rounds", "FLIP ms a step", "PPM ms a step", "FLIP / PPM", "target", "the paper", "before (issue 12)"];
+    let header =
+        ["frame", "threads", "rounds", "FLIP ms a step", "PPM ms a step", "FLIP / PPM", "target", "the paper", "before (issue 12)"];
     let mut t = Table::new(header);
     for e in &f.eddy {
         let (frame, before) =
@@ -485,11 +490,7 @@ fn claims(f: &Findings) -> Vec<Claim> {
     vec![Claim {
         statement: "FLIP's cost per step over PPM's (\"PLUTO\") on the 50 x 50 eddy".into(),
         paper: r::PAPER_EDDY_RATIO.to_string(),
-        flip: format!(
-            "stationary {}, moving {} (2 threads)",
-            measured(st.ratio.value, st.ratio.se),
-            measured(mv.ratio.value, mv.ratio.se)
-        ),
+        flip: format!("stationary {}, moving {} (2 threads)", measured(st.ratio.value, st.ratio.se), measured(mv.ratio.value, mv.ratio.se)),
         ppm: "1 (the unit)".into(),
         agree: if cheaper { Agreement::No } else { Agreement::Yes },
         note: if cheaper {
