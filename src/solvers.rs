@@ -189,7 +189,7 @@ impl SparseCholesky {
         };
         let symbolic = factorize_symbolic_cholesky(pattern.symbolic.as_ref(), Side::Lower, ordering, params).expect("symbolic Cholesky");
         let factor = vec![0.0; symbolic.len_val()];
-        let factor_stack = MemBuffer::new(symbolic.factorize_numeric_llt_scratch::<f64>(Par::Seq, Default::default()));
+        let factor_stack = MemBuffer::new(symbolic.factorize_numeric_llt_scratch::<f64>(Par::rayon(0), Default::default()));
         let solve_stack = MemBuffer::new(symbolic.solve_in_place_scratch::<f64>(1, Par::Seq));
         let values = vec![0.0; pattern.nnz()];
         let cg_stack = {
@@ -236,8 +236,10 @@ impl SparseCholesky {
         self.pattern.dim()
     }
 
-    /// Numeric factorisation of the current values (sequential: faer's parallel supernodal
-    /// factorisation keeps the bits but gave no speed-up here, notes/pressure.md).
+    /// Numeric factorisation of the current values, on the current rayon pool. faer splits the
+    /// supernodes' dense updates by output block, so the bits do not depend on the thread count.
+    /// Uniform flow, 2 threads, pressure phase per step: 256^2 and 512^2 unchanged, 1024^2
+    /// 4.62-4.65 s sequential against 3.03-3.07 s (and 4.51 against 4.78 s on 1 thread).
     pub fn factorize(&mut self) -> Result<(), NotPositiveDefinite> {
         let a = SparseColMatRef::new(self.pattern.symbolic.as_ref(), &self.values);
         let stack = MemStack::new(&mut self.factor_stack);
@@ -246,7 +248,7 @@ impl SparseCholesky {
             a,
             Side::Lower,
             LltRegularization::default(),
-            Par::Seq,
+            Par::rayon(0),
             stack,
             Default::default(),
         );
@@ -539,6 +541,53 @@ mod tests {
         for i in 0..n {
             assert!((b[i] - x[i]).abs() < 1e-13);
         }
+    }
+
+    /// The pressure system's shape: a periodic 9-point cell stencil in the nested-dissection
+    /// order, its values varied from cell to cell.
+    fn nine_point(n: usize) -> SparseCholesky {
+        let cell = |i: usize, j: usize| (j % n) * n + i % n;
+        let mut entries = Vec::new();
+        for j in 0..n {
+            for i in 0..n {
+                for (di, dj) in [(1, 0), (n - 1, 1), (0, 1), (1, 1)] {
+                    entries.push((cell(i, j), cell(i + di, j + dj)));
+                }
+            }
+        }
+        let order = grid_dissection([n, n], [true, true]);
+        let mut s = SparseCholesky::with_order(Pattern::from_entries(n * n, entries), Some(&order));
+        for c in 0..n * n {
+            for (di, dj) in [(1, 0), (n - 1, 1), (0, 1), (1, 1)] {
+                let o = s.pattern().position(c, cell(c % n + di, c / n + dj));
+                s.values[o] = -1.0 - 0.25 * ((c as f64) * 0.37).sin().abs();
+            }
+            let d = s.pattern().position(c, c);
+            s.values[d] = 10.5 + 0.01 * ((c as f64) * 0.11).cos();
+        }
+        s
+    }
+
+    /// The numeric factorisation runs on the rayon pool: the factor is the same, bit for bit,
+    /// on 1 and 2 threads, at a size where faer splits the separators' dense updates.
+    #[test]
+    fn the_factor_has_the_same_bits_on_one_and_two_threads() {
+        let factor_on = |threads: usize| {
+            let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+            pool.install(|| {
+                let mut s = nine_point(512);
+                s.factorize().unwrap();
+                let x: Vec<f64> = (0..s.dim()).map(|i| (i as f64 * 0.3).sin()).collect();
+                let mut b = vec![0.0; s.dim()];
+                s.apply(&x, &mut b);
+                s.solve_in_place(&mut b);
+                let err = b.iter().zip(&x).fold(0.0f64, |a, (u, v)| a.max((u - v).abs()));
+                assert!(err < 1e-10, "{threads} threads: solve error {err:e}");
+                s.factor
+            })
+        };
+        let (one, two) = (factor_on(1), factor_on(2));
+        assert!(one.iter().zip(&two).all(|(a, b)| a.to_bits() == b.to_bits()));
     }
 
     #[test]
