@@ -241,6 +241,12 @@ impl SparseCholesky {
     /// Uniform flow, 2 threads, pressure phase per step: 256^2 and 512^2 unchanged, 1024^2
     /// 4.62-4.65 s sequential against 3.03-3.07 s (and 4.51 against 4.78 s on 1 thread).
     pub fn factorize(&mut self) -> Result<(), NotPositiveDefinite> {
+        let par = Par::rayon(0);
+        // The scratch was sized for the pool it was built on; a larger pool may need more.
+        let need = self.symbolic.factorize_numeric_llt_scratch::<f64>(par, Default::default());
+        if need.size_bytes() > self.factor_stack.len() {
+            self.factor_stack = MemBuffer::new(need);
+        }
         let a = SparseColMatRef::new(self.pattern.symbolic.as_ref(), &self.values);
         let stack = MemStack::new(&mut self.factor_stack);
         let r = self.symbolic.factorize_numeric_llt::<f64>(
@@ -248,7 +254,7 @@ impl SparseCholesky {
             a,
             Side::Lower,
             LltRegularization::default(),
-            Par::rayon(0),
+            par,
             stack,
             Default::default(),
         );
@@ -574,8 +580,9 @@ mod tests {
     fn the_factor_has_the_same_bits_on_one_and_two_threads() {
         let factor_on = |threads: usize| {
             let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+            // Built on one thread (its scratch sized for that), factorised on `threads`.
+            let mut s = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap().install(|| nine_point(512));
             pool.install(|| {
-                let mut s = nine_point(512);
                 s.factorize().unwrap();
                 let x: Vec<f64> = (0..s.dim()).map(|i| (i as f64 * 0.3).sin()).collect();
                 let mut b = vec![0.0; s.dim()];
