@@ -39,9 +39,11 @@ fn cost(f: &Findings) -> Figure {
     let mut series = Vec::new();
     for m in [Method::Flip, Method::Ppm] {
         for t in [1, 2] {
-            let pts: Vec<(f64, f64)> = f.ladder(Family::Scaling, m, t).iter().map(|r| (r.cells as f64, r.step_s.value)).collect();
+            let ladder = f.ladder(Family::Scaling, m, t);
+            let pts: Vec<(f64, f64)> = ladder.iter().map(|r| (r.cells as f64, r.step_s.value)).collect();
+            let se: Vec<f64> = ladder.iter().map(|r| r.step_s.se).collect();
             let (col, label) = names(m, t);
-            series.push((col, Series::new(label, pts).dash(dash(t)).color(color(m))));
+            series.push((col, Series::new(label, pts).errors(se).dash(dash(t)).color(color(m))));
         }
     }
     // A guide of slope 1 through FLIP's smallest 2-thread point.
@@ -57,7 +59,7 @@ fn cost(f: &Findings) -> Figure {
         ));
     }
     let plot = LinePlot::new(
-        "Whole step: wall time per step against cells (uniform flow, oblique field)",
+        "Whole step: wall time per step against cells (uniform flow, oblique field; bars: one standard error within a run)",
         Axis::log("cells"),
         Axis::log("wall time per step (s)"),
     );
@@ -141,6 +143,9 @@ fn speedup(f: &Findings) -> Figure {
     Figure::line("speedup", plot, series.iter().map(|(c, s)| (c.as_str(), s.clone())).collect())
 }
 
+/// Each phase's share of the step at each mesh: the meshes as categories, the phases side by
+/// side within each (on a common time axis several phases run within a few per cent of each
+/// other and their lines lay on top of one another).
 fn phases(f: &Findings, m: Method) -> Figure {
     let tables: Vec<_> = {
         let mut v: Vec<_> = f.phase_tables.iter().filter(|p| p.method == m && p.threads == 2).collect();
@@ -153,17 +158,19 @@ fn phases(f: &Findings, m: Method) -> Figure {
         .filter_map(|(k, (key, label))| {
             let pts: Vec<(f64, f64)> = tables
                 .iter()
-                .filter_map(|t| {
-                    t.phases.iter().find(|p| p.key == *key).filter(|p| p.per_step_s > 0.0).map(|p| ((t.n * t.n) as f64, p.per_step_s))
+                .enumerate()
+                .filter_map(|(slot, t)| {
+                    t.phases.iter().find(|p| p.key == *key).filter(|p| p.per_step_s > 0.0).map(|p| (slot as f64, p.share))
                 })
                 .collect();
             (!pts.is_empty()).then(|| (key.to_string(), Series::new(*label, pts).color(k)))
         })
         .collect();
+    let meshes = tables.iter().map(|t| format!("{0} x {0}", t.n));
     let plot = LinePlot::new(
-        format!("{}: wall time per step of each phase, 2 threads", m.label()),
-        Axis::log("cells"),
-        Axis::log("wall time per step (s)"),
+        format!("{}: share of the step's wall time by phase, 2 threads", m.label()),
+        Axis::categories("mesh (cells; the phases set side by side)", meshes),
+        Axis::log("share of the wall time per step (1)"),
     );
     Figure::line(format!("phases_{}", m.key()), plot, series.iter().map(|(c, s)| (c.as_str(), s.clone())).collect())
 }
