@@ -147,6 +147,16 @@ fn performance_quick() {
         let (a, b) = (r.accuracy.unwrap(), d.accuracy.unwrap());
         assert!((a - b).abs() <= 1e-10 * b, "{}: energy kept {a} against {b} with the direct solve", r.id);
     }
+    // The field loop's top quick rung ran in two rounds: the same bits each time, and a wall
+    // time over the rounds with an error from their spread.
+    for m in [Method::Flip, Method::Ppm] {
+        let rounds = f.rounds(Family::FieldLoop, m, 32, 2);
+        assert_eq!(rounds.iter().map(|r| r.round).collect::<Vec<_>>(), [0, 1], "{m:?}");
+        assert!(rounds.iter().all(|r| r.fingerprint == rounds[0].fingerprint), "{m:?}: the rounds' bits differ");
+        let (wall, k) = f.total_wall(Family::FieldLoop, m, 32, 2).expect("rounds");
+        assert!(k == 2 && wall.value > 0.0 && wall.se.is_finite(), "{m:?}: {wall:?}");
+        assert_eq!(f.ladder(Family::FieldLoop, m, 2).len(), 2, "{m:?}: the ladder holds the first round only");
+    }
     let fits = f.exponents.iter().filter(|e| e.fit.is_some()).count();
     assert_eq!(fits, 4, "FLIP and PPM on 1 and 2 threads");
 

@@ -184,13 +184,30 @@ pub struct Findings {
 }
 
 impl Findings {
+    /// The case's row of the first round.
     pub fn row(&self, family: Family, method: Method, n: usize, threads: usize) -> Option<&Row> {
-        self.rows.iter().find(|r| r.family == family && r.method == method && r.n == n && r.threads == threads)
+        self.rounds(family, method, n, threads).into_iter().next()
     }
 
-    /// Rows of a family and method on `threads`, in order of n.
+    /// The case's rows of every round it ran in, in the order of the rounds.
+    pub fn rounds(&self, family: Family, method: Method, n: usize, threads: usize) -> Vec<&Row> {
+        let mut v: Vec<&Row> =
+            self.rows.iter().filter(|r| r.family == family && r.method == method && r.n == n && r.threads == threads).collect();
+        v.sort_by_key(|r| r.round);
+        v
+    }
+
+    /// A run's whole wall time (start and steps): the mean over its rounds with the error of
+    /// their spread, or the one run's (error NaN).
+    pub fn total_wall(&self, family: Family, method: Method, n: usize, threads: usize) -> Option<(Est, usize)> {
+        let walls: Vec<f64> = self.rounds(family, method, n, threads).iter().map(|r| r.total_wall_s).collect();
+        (!walls.is_empty()).then(|| (Est::mean(&walls), walls.len()))
+    }
+
+    /// Rows of a family and method on `threads` of the first round, in order of n.
     pub fn ladder(&self, family: Family, method: Method, threads: usize) -> Vec<&Row> {
-        let mut v: Vec<&Row> = self.rows.iter().filter(|r| r.family == family && r.method == method && r.threads == threads).collect();
+        let mut v: Vec<&Row> =
+            self.rows.iter().filter(|r| r.family == family && r.method == method && r.threads == threads && r.round == 0).collect();
         v.sort_by_key(|r| r.n);
         v
     }

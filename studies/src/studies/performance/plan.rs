@@ -106,7 +106,7 @@ pub struct Case {
     /// The plan the case belongs to (the quick plan's records never pass for the full one's).
     pub quick: bool,
     /// The round of a repeated case (the eddy's FLIP and PPM runs alternate in [`EDDY_ROUNDS`]
-    /// rounds); 0 for the others.
+    /// rounds, the field loop's target rungs in [`LOOP_ROUNDS`]); 0 for the others.
     #[serde(default)]
     pub round: usize,
 }
@@ -115,6 +115,20 @@ pub struct Case {
 /// is taken between runs in the same window and its error is the spread between rounds (the
 /// host's speed wanders by up to ~25% between runs, far more than the steps of one run vary).
 pub const EDDY_ROUNDS: usize = 5;
+
+/// Rounds of the field-loop rungs that the targets name (64 x 32 and 128 x 64): one run of a
+/// rung gave PPM 128 x 64 in 5.66 s and, on the same code, 3.68 s in the next study, so a
+/// target's wall time is the mean over rounds with the error of their spread.
+pub const LOOP_ROUNDS: usize = 3;
+
+/// The field-loop rungs run in [`LOOP_ROUNDS`] rounds (in the quick plan its top rung, in 2).
+fn loop_target_rungs(quick: bool) -> (&'static [usize], usize) {
+    if quick {
+        (&[32], 2)
+    } else {
+        (&[64, 128], LOOP_ROUNDS)
+    }
+}
 
 impl StudyCase for Case {
     /// "scaling_flip_n256_2t", "quick_field_loop_ppm_n32_2t", "eddy_ppm_n50_1t_r3".
@@ -210,6 +224,14 @@ pub fn plan(options: &Options) -> Vec<Case> {
                 if family == Family::FieldLoop {
                     cases.push(Case { family: Family::FieldLoopDirect, method, n, threads: 2, steps: None, quick, round: 0 });
                 }
+            }
+        }
+    }
+    let (rungs, rounds) = loop_target_rungs(quick);
+    for round in 1..rounds {
+        for &n in rungs {
+            for &method in &methods {
+                cases.push(Case { family: Family::FieldLoop, method, n, threads: 2, steps: None, quick, round });
             }
         }
     }

@@ -126,14 +126,17 @@ fn ms(x: f64) -> String {
 fn reference_table(f: &Findings) -> Table {
     let mut t = Table::new(["quantity", "reference (issue 12, this machine kind)", "this code, FLIP", "this code, PPM"]);
     let looped = |m: Method, n: usize| {
-        f.row(Family::FieldLoop, m, n, 2).map_or("not in this plan".into(), |r| {
-            format!(
-                "{} s wall, {} s CPU, kept {} (t = 1.9, 2 threads)",
-                fixed(r.total_wall_s, 2),
-                fixed(r.total_cpu_s, 2),
-                r.accuracy.map_or("n/a".into(), |a| fixed(a, 3))
-            )
-        })
+        f.row(Family::FieldLoop, m, n, 2).zip(f.total_wall(Family::FieldLoop, m, n, 2)).map_or(
+            "not in this plan".into(),
+            |(r, (wall, k))| {
+                format!(
+                    "{} wall, {} s CPU, kept {} (t = 1.9, 2 threads)",
+                    super::targets::wall_text(wall, k),
+                    fixed(r.total_cpu_s, 2),
+                    r.accuracy.map_or("n/a".into(), |a| fixed(a, 3))
+                )
+            },
+        )
     };
     for a in r::ATHENA_LOOP {
         let reference = format!("Athena++ {}: {} s on one core, kept {} (t = 2)", a.reconstruction, a.wall_s, a.kept);
@@ -383,7 +386,9 @@ fn accuracy_text() -> String {
      oblique Alfven wave for one period (work-precision's rungs: the same Courant number on every mesh), its error norm \
      `wave_error_rms`; 2 threads, the wall time of the whole run (start and steps). The time to reach an error level is \
      interpolated in log error - log time between the rungs that bracket it (work-precision's rule); the Athena++ levels are \
-     its energies kept at t = 2 (one core), the wave's levels the errors of this code's PPM rungs.\n\n"
+     its energies kept at t = 2 (one core), the wave's levels the errors of this code's PPM rungs. The table, the figures and \
+     the interpolation use each rung's first run; the field-loop rungs that the targets name ran again in later rounds \
+     (the last cases of the plan), and the targets give the mean wall time over the rounds with the error of their spread.\n\n"
         .into()
 }
 

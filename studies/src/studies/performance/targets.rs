@@ -1,7 +1,7 @@
 //! The targets against this code's measured numbers: each MET or MISSED with the
 //! number, or not measured where the plan (e.g. the quick one) has no case for it.
 
-use super::analysis::{Findings, Target};
+use super::analysis::{Est, Findings, Target};
 use super::plan::{Family, Method};
 use super::reference as r;
 use crate::study::format::fixed;
@@ -50,20 +50,32 @@ fn whole_step(f: &Findings) -> Target {
     )
 }
 
+/// A wall time over rounds: "6.98 ± 0.12 s (3 rounds)", or one run's "6.98 s".
+pub(super) fn wall_text(wall: Est, rounds: usize) -> String {
+    if rounds > 1 {
+        format!("{} ± {} s ({rounds} rounds)", fixed(wall.value, 2), fixed(wall.se, 2))
+    } else {
+        format!("{} s", fixed(wall.value, 2))
+    }
+}
+
 fn field_loop(f: &Findings) -> Vec<Target> {
     let athena = format!("Athena++ 128 x 64, one core: PLM {} s, PPM {} s", r::ATHENA_LOOP[0].wall_s, r::ATHENA_LOOP[1].wall_s);
     let one = |what: &str, method: Method, n: usize, limit: f64, before: &str| {
-        let measured = f.row(Family::FieldLoop, method, n, 2).map(|row| {
+        let rounds = f.rounds(Family::FieldLoop, method, n, 2);
+        let measured = f.total_wall(Family::FieldLoop, method, n, 2).zip(rounds.first()).map(|((wall, k), row)| {
+            let each: Vec<String> = rounds.iter().map(|r| fixed(r.total_wall_s, 2)).collect();
             (
                 format!(
-                    "{} s (start {} s, {} steps; CPU {} s; energy kept {})",
-                    fixed(row.total_wall_s, 2),
+                    "{} (each: {} s); the first: start {} s, {} steps, CPU {} s, energy kept {}",
+                    wall_text(wall, k),
+                    each.join(", "),
                     fixed(row.start_wall_s, 2),
                     row.steps,
                     fixed(row.total_cpu_s, 2),
                     row.accuracy.map_or("n/a".into(), |a| fixed(a, 3))
                 ),
-                row.total_wall_s <= limit,
+                wall.value <= limit,
             )
         });
         target(what, format!("<= {limit} s wall"), before, &athena, measured)
