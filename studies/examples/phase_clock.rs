@@ -1,6 +1,7 @@
 //! Phase clock of one performance case: `cargo run --release -p flipmhd-studies --example
 //! phase_clock -- FAMILY METHOD N THREADS [STEPS]` prints ms a step per phase and the bits'
-//! fingerprint (for before/after checks of a change that must keep the bits).
+//! fingerprint (for before/after checks of a change that must keep the bits), and the
+//! implicit pressure's solve counts.
 use flipmhd_studies::studies::performance::{run_case, Case, Family, Method};
 
 fn main() {
@@ -19,6 +20,9 @@ fn main() {
     print!("wall {:.3} s {} steps {:.3} ms/step |", r.wall_s, r.steps, per(r.wall_s));
     for p in &r.phases {
         print!(" {} {:.3}", p.key, per(p.wall_s));
+    }
+    if let Some(c) = r.pressure {
+        print!(" | pressure solves {} factorisations {} iterations {}", c.solves, c.factorisations, c.iterations);
     }
     println!(" | {}", r.fingerprint);
 }
