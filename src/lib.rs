@@ -16,6 +16,7 @@ pub mod lagrangean;
 pub mod mesh;
 pub mod operators;
 pub mod output;
+pub mod parallel;
 pub mod physics;
 pub mod projection;
 pub mod quadrature;

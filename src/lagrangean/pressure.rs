@@ -19,11 +19,11 @@
 //! for a while where even a factor one step old is not close enough ([`Plan`]).
 
 use crate::mesh::{Geometry, Topology};
+use crate::parallel;
 pub use crate::scene::file::PressureSolve;
 use crate::solvers::gauss_seidel::{GaussSeidel, Grid};
 use crate::solvers::{grid_dissection, CgReport, FactorSize, NotPositiveDefinite, Pattern, SparseCholesky};
 use crate::state::Vec3Field;
-use rayon::prelude::*;
 use std::sync::Arc;
 
 pub struct PressureSystem {
@@ -335,12 +335,7 @@ impl PressureSystem {
             }
             *out = sum;
         };
-        let values = &mut self.solver.values;
-        if values.len() >= PARALLEL_VALUES {
-            values.par_iter_mut().enumerate().for_each(value);
-        } else {
-            values.iter_mut().enumerate().for_each(value);
-        }
+        parallel::for_each_indexed(&mut self.solver.values, PARALLEL_VALUES, value);
     }
 }
 

@@ -11,10 +11,10 @@
 //! log of branch wt/multigrid-experiment).
 
 use super::{faer_cg, Apply, CgReport, FnOperator, Pattern};
+use crate::parallel;
 use faer::dyn_stack::MemBuffer;
 use faer::matrix_free::conjugate_gradient::conjugate_gradient_scratch;
 use faer::Par;
-use rayon::prelude::*;
 use std::sync::Mutex;
 
 /// Loops over fewer rows than this run on one thread (the same arithmetic either way).
@@ -96,10 +96,6 @@ impl GaussSeidel {
         GaussSeidel { row_ptr, col, source, values, inverse_diagonal: vec![0.0; n], colours, cg_stack: None }
     }
 
-    fn rows(&self) -> usize {
-        self.row_ptr.len() - 1
-    }
-
     /// Take the matrix from its lower-triangle values (in the pattern's order) and return the
     /// largest off-diagonal absolute row sum relative to the diagonal.
     pub fn update(&mut self, lower: &[f64]) -> f64 {
@@ -116,12 +112,7 @@ impl GaussSeidel {
             let off: f64 = a[1..].iter().map(|v| v.abs()).sum();
             off / a[0]
         };
-        // A maximum does not depend on the order of evaluation: the same bits either way.
-        if self.rows() >= PARALLEL_ROWS {
-            self.inverse_diagonal.par_iter_mut().enumerate().map(row).reduce(|| 0.0, f64::max)
-        } else {
-            self.inverse_diagonal.iter_mut().enumerate().map(row).fold(0.0, f64::max)
-        }
+        parallel::max_indexed(&mut self.inverse_diagonal, PARALLEL_ROWS, row)
     }
 
     /// The sum over the off-diagonal entries of row r of a_rc x_c, x_c = `x(c)`.
@@ -138,11 +129,7 @@ impl GaussSeidel {
     /// y = A x.
     fn apply(&self, x: &[f64], y: &mut [f64]) {
         let row = |(r, y): (usize, &mut f64)| *y = self.values[self.row_ptr[r]] * x[r] + self.off_diagonal(r, |c| x[c]);
-        if self.rows() >= PARALLEL_ROWS {
-            y.par_iter_mut().enumerate().for_each(row);
-        } else {
-            y.iter_mut().enumerate().for_each(row);
-        }
+        parallel::for_each_indexed(y, PARALLEL_ROWS, row);
     }
 
     /// One Gauss-Seidel sweep of A x = b over the colours in order (`forward`) or in reverse:
@@ -160,11 +147,7 @@ impl GaussSeidel {
                 let sum = self.off_diagonal(r, |c| unsafe { *x.ptr().add(c) });
                 unsafe { *x.ptr().add(r) = (b[r] - sum) * inverse[r] };
             };
-            if rows.len() >= PARALLEL_ROWS {
-                rows.par_iter().for_each(relax);
-            } else {
-                rows.iter().for_each(relax);
-            }
+            parallel::for_each(rows, PARALLEL_ROWS, relax);
         }
     }
 

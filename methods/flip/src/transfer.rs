@@ -10,6 +10,7 @@
 use crate::particles::{CellIndex, Particles};
 use crate::shapes::{reach, vertex_weights, CellStencil};
 use flipmhd::mesh::{Axis, Geometry, Mesh, Topology};
+use flipmhd::parallel;
 use flipmhd::solvers::{conjugate_gradient, CgReport, CgScratch};
 use flipmhd::state::{GridState, Vec3Field};
 use rayon::prelude::*;
@@ -246,11 +247,7 @@ fn scatter<const N: usize>(
     }
     for (k, o) in out.into_iter().enumerate() {
         let copy = |(c, v): (usize, &mut f64)| *v = buf[N * c + k];
-        if targets >= PARALLEL_COPY {
-            o.par_iter_mut().enumerate().for_each(copy);
-        } else {
-            o.iter_mut().enumerate().for_each(copy);
-        }
+        parallel::for_each_indexed(o, PARALLEL_COPY, copy);
     }
     scratch.buf = buf;
 }
