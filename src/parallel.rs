@@ -23,12 +23,12 @@ pub fn for_each<T: Sync>(items: &[T], parallel_from: usize, f: impl Fn(&T) + Syn
     }
 }
 
-/// The largest of 0 and `f(i, &mut items[i])` over the items (a maximum: the same in any order).
-pub fn max_indexed<T: Send>(items: &mut [T], parallel_from: usize, f: impl Fn((usize, &mut T)) -> f64 + Sync + Send) -> f64 {
-    if items.len() >= parallel_from {
-        items.par_iter_mut().enumerate().map(f).reduce(|| 0.0, f64::max)
+/// The largest of 0 and `f(i)` for i in 0..n (a maximum: the same in any order).
+pub fn max_over(n: usize, parallel_from: usize, f: impl Fn(usize) -> f64 + Sync + Send) -> f64 {
+    if n >= parallel_from {
+        (0..n).into_par_iter().map(f).reduce(|| 0.0, f64::max)
     } else {
-        items.iter_mut().enumerate().map(f).fold(0.0, f64::max)
+        (0..n).map(f).fold(0.0, f64::max)
     }
 }
 
@@ -42,7 +42,7 @@ mod tests {
         let run = |from: usize| {
             let mut v: Vec<f64> = (0..5000).map(|i| i as f64).collect();
             for_each_indexed(&mut v, from, |(i, x)| *x = (*x * 0.37 + i as f64).sin());
-            let m = max_indexed(&mut v, from, |(_, x)| x.abs());
+            let m = max_over(v.len(), from, |i| v[i].abs());
             let sum = std::sync::Mutex::new(0usize);
             for_each(&v, from, |x| *sum.lock().unwrap() += (*x > 0.0) as usize);
             (v, m, sum.into_inner().unwrap())

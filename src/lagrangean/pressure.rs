@@ -253,7 +253,8 @@ impl PressureSystem {
         self.counts.solves += 1;
         self.plan.age += 1;
         if let Some(gs) = self.smoother.as_mut() {
-            if gs.update(&self.solver.values) <= DOMINANT {
+            if gs.dominance(&self.solver.values) <= DOMINANT {
+                gs.take(&self.solver.values);
                 pstar.copy_from_slice(p_old);
                 let report = gs.solve(&self.rhs, pstar, TOLERANCE, SMOOTHED_MAX_ITERATIONS);
                 self.counts.iterations += report.iterations;

@@ -20,6 +20,9 @@ use std::sync::Mutex;
 /// Loops over fewer rows than this run on one thread (the same arithmetic either way).
 const PARALLEL_ROWS: usize = 4096;
 
+/// Entries of a row away from the walls (a cell and its 8 neighbours).
+const VALUES_A_ROW: usize = 9;
+
 /// The grid of the unknowns: cell `i + extent[0] j`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Grid {
@@ -96,23 +99,23 @@ impl GaussSeidel {
         GaussSeidel { row_ptr, col, source, values, inverse_diagonal: vec![0.0; n], colours, cg_stack: None }
     }
 
-    /// Take the matrix from its lower-triangle values (in the pattern's order) and return the
-    /// largest off-diagonal absolute row sum relative to the diagonal.
-    pub fn update(&mut self, lower: &[f64]) -> f64 {
+    /// The largest off-diagonal absolute row sum relative to the diagonal of the matrix with
+    /// these lower-triangle values (in the pattern's order), read where they are.
+    pub fn dominance(&self, lower: &[f64]) -> f64 {
         let (row_ptr, source) = (&self.row_ptr, &self.source);
-        let values = SharedRow(self.values.as_mut_ptr());
-        let row = |(r, inverse): (usize, &mut f64)| {
-            let (first, end) = (row_ptr[r], row_ptr[r + 1]);
-            // SAFETY: the rows' value ranges are disjoint and inside `values` (row_ptr).
-            let a = unsafe { std::slice::from_raw_parts_mut(values.ptr().add(first), end - first) };
-            for (v, &s) in a.iter_mut().zip(&source[first..end]) {
-                *v = lower[s as usize];
-            }
-            *inverse = 1.0 / a[0];
-            let off: f64 = a[1..].iter().map(|v| v.abs()).sum();
-            off / a[0]
-        };
-        parallel::max_indexed(&mut self.inverse_diagonal, PARALLEL_ROWS, row)
+        // A maximum does not depend on the order of evaluation: the same bits either way.
+        parallel::max_over(row_ptr.len() - 1, PARALLEL_ROWS, |r| {
+            let entries = &source[row_ptr[r]..row_ptr[r + 1]];
+            let off: f64 = entries[1..].iter().map(|&e| lower[e as usize].abs()).sum();
+            off / lower[entries[0] as usize]
+        })
+    }
+
+    /// Take the matrix from its lower-triangle values (in the pattern's order).
+    pub fn take(&mut self, lower: &[f64]) {
+        parallel::for_each_indexed(&mut self.values, VALUES_A_ROW * PARALLEL_ROWS, |(k, v)| *v = lower[self.source[k] as usize]);
+        let (row_ptr, values) = (&self.row_ptr, &self.values);
+        parallel::for_each_indexed(&mut self.inverse_diagonal, PARALLEL_ROWS, |(r, inverse)| *inverse = 1.0 / values[row_ptr[r]]);
     }
 
     /// The sum over the off-diagonal entries of row r of a_rc x_c, x_c = `x(c)`.
@@ -159,7 +162,7 @@ impl GaussSeidel {
         self.sweep(r, z, false);
     }
 
-    /// Solve A x = b for the matrix of the last [`Self::update`] by conjugate gradients
+    /// Solve A x = b for the matrix of the last [`Self::take`] by conjugate gradients
     /// preconditioned with the symmetric sweep, from the guess in `x` until
     /// ||b - A x|| <= tol ||b|| or `max_iter` iterations.
     pub fn solve(&mut self, b: &[f64], x: &mut [f64], tol: f64, max_iter: usize) -> CgReport {
@@ -177,12 +180,10 @@ impl GaussSeidel {
     }
 }
 
-/// The unknowns shared by the workers of one colour (see [`GaussSeidel::sweep`]), or the
-/// values shared by the rows of [`GaussSeidel::update`].
+/// The unknowns shared by the workers of one colour (see [`GaussSeidel::sweep`]).
 #[derive(Clone, Copy)]
 struct SharedRow(*mut f64);
-// SAFETY: the workers of a colour write disjoint rows and read only rows of other colours; the
-// rows of an update write disjoint value ranges.
+// SAFETY: the workers of a colour write disjoint rows and read only rows of other colours.
 unsafe impl Send for SharedRow {}
 unsafe impl Sync for SharedRow {}
 
