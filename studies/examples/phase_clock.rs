@@ -1,5 +1,6 @@
 //! Phase clock of one performance case: `cargo run --release -p flipmhd-studies --example
-//! phase_clock -- FAMILY METHOD N THREADS [STEPS]` prints ms a step per phase and the bits'
+//! phase_clock -- FAMILY METHOD N THREADS [STEPS]` (FAMILY: scaling, field_loop, eddy,
+//! compute_probe, stream_probe or else the oblique Alfven wave) prints ms a step per phase and the bits'
 //! fingerprint (for before/after checks of a change that must keep the bits), and the
 //! implicit pressure's solve counts.
 use flipmhd_studies::studies::performance::{run_case, Case, Family, Method};
@@ -10,6 +11,8 @@ fn main() {
         "scaling" => Family::Scaling,
         "field_loop" => Family::FieldLoop,
         "eddy" => Family::Eddy,
+        "compute_probe" => Family::ComputeProbe,
+        "stream_probe" => Family::StreamProbe,
         _ => Family::AlfvenOblique,
     };
     let method = if a[2] == "ppm" { Method::Ppm } else { Method::Flip };

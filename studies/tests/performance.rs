@@ -104,6 +104,10 @@ fn performance_quick() {
         if let Some(k) = d.case.steps {
             assert_eq!(x.steps, k, "{}", d.id);
         }
+        if d.case.family.probe() {
+            assert!(x.phases.is_empty() && x.pressure.is_none() && x.step_wall_s.iter().all(|&t| t > 0.0), "{}", d.id);
+            continue;
+        }
         let sort = x.phase("sort");
         assert_eq!(sort > 0.0, d.case.method == Method::Flip, "{}: FLIP, and only FLIP, sorts", d.id);
         assert!(x.phase("pressure") > 0.0 && x.phase("projection") > 0.0, "{}", d.id);
@@ -113,7 +117,14 @@ fn performance_quick() {
     assert!(phases >= 0.8 * wall, "phases {phases} s of {wall} s");
 
     // 1 and 2 threads: the same bits for every pair of the plan.
-    assert_eq!(f.speedups.len(), 4 + 4 * 2, "scaling pairs, and the eddy pairs of each of the quick plan's two rounds");
+    assert_eq!(f.speedups.len(), 2 + 4 + 4 * 2, "probe pairs, scaling pairs, and the eddy pairs of each of the quick plan's two rounds");
+    // The machine probes: a speed-up each, from the quick plan's one round, with the
+    // repetitions' errors (at the quick sizes, tens of microseconds a repetition, a fork-join
+    // may cost more than it saves: no bound on the value).
+    assert_eq!(f.ceilings.len(), 2);
+    for c in &f.ceilings {
+        assert!(c.rounds == 1 && c.speedup.value > 0.0 && c.speedup.se.is_finite() && c.one_s.value > 0.0, "{c:?}");
+    }
     assert!(
         f.speedups.iter().all(|s| s.bits_equal),
         "{:?}",

@@ -116,6 +116,19 @@ pub struct Speedup {
     pub bits_equal: bool,
 }
 
+/// What the machine's second thread gives a probe: the time of its fixed work on 1 thread over
+/// that on 2, the mean over the rounds (with one round, the pair's ratio with the repetitions'
+/// errors).
+#[derive(Clone, Debug, Serialize)]
+pub struct Ceiling {
+    pub family: Family,
+    pub rounds: usize,
+    pub speedup: Est,
+    /// Each thread count's time per repetition, the mean over the rounds.
+    pub one_s: Est,
+    pub two_s: Est,
+}
+
 /// FLIP over PPM time per step on the eddy, over the rounds in which both ran.
 #[derive(Clone, Debug, Serialize)]
 pub struct EddyRatio {
@@ -179,6 +192,7 @@ pub struct Findings {
     pub exponents: Vec<Exponent>,
     pub speedups: Vec<Speedup>,
     pub eddy: Vec<EddyRatio>,
+    pub ceilings: Vec<Ceiling>,
     pub reach: Vec<ReachAt>,
     pub targets: Vec<Target>,
 }
@@ -227,6 +241,7 @@ pub fn analyse(done: &[Done<Case, CaseResult>]) -> Findings {
         exponents: Vec::new(),
         speedups: speedups(&rows),
         eddy: Vec::new(),
+        ceilings: Vec::new(),
         reach: Vec::new(),
         targets: Vec::new(),
         rows,
@@ -234,6 +249,7 @@ pub fn analyse(done: &[Done<Case, CaseResult>]) -> Findings {
     f.exponents =
         [Method::Flip, Method::Ppm].iter().flat_map(|&m| [1, 2].map(|t| exponent(&f.ladder(Family::Scaling, m, t), m, t))).collect();
     f.eddy = eddy_ratios(&f);
+    f.ceilings = ceilings(&f);
     f.reach = reach(&f);
     f.targets = super::targets::targets(&f);
     f
@@ -354,6 +370,33 @@ fn speedups(rows: &[Row]) -> Vec<Speedup> {
         .collect()
 }
 
+/// One estimate from the pairs of the rounds: one pair's own (its steps' errors), or the mean
+/// over the rounds with the error of their spread.
+fn over_rounds(pairs: &[(&Row, &Row)], each: fn(&Row, &Row) -> Est) -> Option<Est> {
+    match pairs {
+        [] => None,
+        [(a, b)] => Some(each(a, b)),
+        _ => Some(Est::mean(&pairs.iter().map(|(a, b)| each(a, b).value).collect::<Vec<_>>())),
+    }
+}
+
+fn ceilings(f: &Findings) -> Vec<Ceiling> {
+    [Family::ComputeProbe, Family::StreamProbe]
+        .into_iter()
+        .filter_map(|family| {
+            let of = |t: usize| f.rows.iter().filter(move |r| r.family == family && r.threads == t);
+            let pairs: Vec<(&Row, &Row)> = of(1).filter_map(|a| Some((a, of(2).find(|b| b.round == a.round)?))).collect();
+            Some(Ceiling {
+                family,
+                rounds: pairs.len(),
+                speedup: over_rounds(&pairs, |a, b| Est::ratio(a.step_s, b.step_s))?,
+                one_s: over_rounds(&pairs, |a, _| a.step_s)?,
+                two_s: over_rounds(&pairs, |_, b| b.step_s)?,
+            })
+        })
+        .collect()
+}
+
 fn eddy_ratios(f: &Findings) -> Vec<EddyRatio> {
     let mut out = Vec::new();
     for family in [Family::Eddy, Family::EddyMoving] {
@@ -361,16 +404,11 @@ fn eddy_ratios(f: &Findings) -> Vec<EddyRatio> {
             let of = |m: Method| f.rows.iter().filter(move |r| r.family == family && r.method == m && r.threads == threads);
             let pairs: Vec<(&Row, &Row)> =
                 of(Method::Flip).filter_map(|a| Some((a, of(Method::Ppm).find(|b| b.round == a.round)?))).collect();
-            // One pair: its own estimate (the steps' errors); several: the mean over the rounds,
-            // with the error of their spread.
-            let over_rounds = |each: fn(&Row, &Row) -> Est| match pairs.as_slice() {
-                [] => None,
-                [(a, b)] => Some(each(a, b)),
-                _ => Some(Est::mean(&pairs.iter().map(|(a, b)| each(a, b).value).collect::<Vec<_>>())),
-            };
-            let (Some(ratio), Some(flip_step_s), Some(ppm_step_s)) =
-                (over_rounds(|a, b| Est::ratio(a.step_s, b.step_s)), over_rounds(|a, _| a.step_s), over_rounds(|_, b| b.step_s))
-            else {
+            let (Some(ratio), Some(flip_step_s), Some(ppm_step_s)) = (
+                over_rounds(&pairs, |a, b| Est::ratio(a.step_s, b.step_s)),
+                over_rounds(&pairs, |a, _| a.step_s),
+                over_rounds(&pairs, |_, b| b.step_s),
+            ) else {
                 continue;
             };
             out.push(EddyRatio { family, threads, rounds: pairs.len(), ratio, flip_step_s, ppm_step_s });

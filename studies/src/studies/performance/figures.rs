@@ -134,6 +134,14 @@ fn speedup(f: &Findings) -> Figure {
             Series::reference("target 1.8 (issue 12)", vec![(lo, r::TARGET_SPEEDUP), (hi, r::TARGET_SPEEDUP)]).dash(Dash::Dashed),
         ));
         series.push(("ideal".into(), Series::reference("ideal 2", vec![(lo, 2.0), (hi, 2.0)])));
+        for c in &f.ceilings {
+            let (key, kind, d) = match c.family {
+                Family::ComputeProbe => ("compute_probe", "compute-bound", Dash::Dotted),
+                _ => ("stream_probe", "memory-bound", Dash::LongDash),
+            };
+            let label = format!("this machine's second thread, {kind} probe ({} rounds)", c.rounds);
+            series.push((key.into(), Series::reference(label, vec![(lo, c.speedup.value), (hi, c.speedup.value)]).dash(d)));
+        }
     }
     let plot = LinePlot::new(
         "2-thread speed-up of the whole step (bars: one standard error within a run)",

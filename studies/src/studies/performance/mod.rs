@@ -26,7 +26,7 @@ mod report;
 mod run;
 mod targets;
 
-pub use analysis::{analyse, exponent_fit, Est, Findings, Row, Target};
+pub use analysis::{analyse, exponent_fit, Ceiling, Est, Findings, Row, Target};
 pub use plan::{Case, Family, Method};
 pub use run::{check, run as run_case, CaseResult, PhaseTime};
 

@@ -43,6 +43,13 @@ pub enum Family {
     Eddy,
     /// The same in the moving frame.
     EddyMoving,
+    /// A machine probe, no scene: a compute-bound loop (a recurrence on an array that stays in
+    /// cache) over a fixed amount of work, on 1 or 2 threads: the speed-up the machine's second
+    /// thread can give arithmetic.
+    ComputeProbe,
+    /// A machine probe: a memory-bound loop (the triad a = b + s c over arrays far larger than
+    /// the caches), the speed-up a second thread can give streaming.
+    StreamProbe,
 }
 
 impl Family {
@@ -54,13 +61,21 @@ impl Family {
             Family::AlfvenOblique => "alfven_oblique",
             Family::Eddy => "eddy",
             Family::EddyMoving => "eddy_moving",
+            Family::ComputeProbe => "compute_probe",
+            Family::StreamProbe => "stream_probe",
         }
+    }
+
+    /// A machine probe (no scene, no method).
+    pub fn probe(self) -> bool {
+        matches!(self, Family::ComputeProbe | Family::StreamProbe)
     }
 
     /// The mesh (nx, ny) of resolution n.
     pub fn mesh(self, n: usize) -> (usize, usize) {
         match self {
             Family::Scaling | Family::Eddy | Family::EddyMoving => (n, n),
+            Family::ComputeProbe | Family::StreamProbe => (n, 1),
             Family::FieldLoop | Family::FieldLoopDirect | Family::AlfvenOblique => (n, n / 2),
         }
     }
@@ -95,8 +110,9 @@ impl Method {
 #[serde(deny_unknown_fields)]
 pub struct Case {
     pub family: Family,
+    /// The back end (for a machine probe, none: Flip, not shown in its id).
     pub method: Method,
-    /// Cells along x (the mesh is [`Family::mesh`]).
+    /// Cells along x (the mesh is [`Family::mesh`]); a probe's array length.
     pub n: usize,
     /// Threads of the pool the case runs on.
     pub threads: usize,
@@ -131,17 +147,23 @@ fn loop_target_rungs(quick: bool) -> (&'static [usize], usize) {
 }
 
 impl StudyCase for Case {
-    /// "scaling_flip_n256_2t", "quick_field_loop_ppm_n32_2t", "eddy_ppm_n50_1t_r3".
+    /// "scaling_flip_n256_2t", "quick_field_loop_ppm_n32_2t", "eddy_ppm_n50_1t_r3",
+    /// "compute_probe_n16384_2t_r1".
     fn id(&self) -> String {
         let q = if self.quick { "quick_" } else { "" };
         let r = if self.round > 0 { format!("_r{}", self.round) } else { String::new() };
-        format!("{q}{}_{}_n{}_{}t{r}", self.family.key(), self.method.key(), self.n, self.threads)
+        let method = if self.family.probe() { String::new() } else { format!("_{}", self.method.key()) };
+        format!("{q}{}{method}_n{}_{}t{r}", self.family.key(), self.n, self.threads)
     }
 }
 
 impl Case {
-    /// The scene file and overrides of this case.
-    pub fn spec(&self) -> CaseSpec {
+    /// The scene file and overrides of this case (none for a machine probe).
+    pub fn spec(&self) -> Option<CaseSpec> {
+        (!self.family.probe()).then(|| self.scene())
+    }
+
+    fn scene(&self) -> CaseSpec {
         let label = self.id();
         let (nx, ny) = self.family.mesh(self.n);
         let kind = format!("method.kind=\"{}\"", self.method.key());
@@ -173,6 +195,7 @@ impl Case {
             // A fixed number of steps, past the scene's one revolution if need be.
             Family::Eddy => CaseSpec::new(label, "eddy.toml", &["output.snapshots=[]", "scene.t_end=1e3"]),
             Family::EddyMoving => CaseSpec::new(label, "eddy_moving.toml", &["output.snapshots=[]", "scene.t_end=1e3"]),
+            Family::ComputeProbe | Family::StreamProbe => unreachable!("a machine probe has no scene (Case::spec)"),
         };
         mesh.into_iter().chain([kind]).fold(spec, |s, set| s.with(set))
     }
@@ -191,13 +214,43 @@ fn scaling_steps(n: usize) -> usize {
     }
 }
 
-/// Every case: the scaling ladder on 1 and 2 threads, the eddy pair on 1 and 2 threads, and
-/// the time-to-accuracy ladders on 2 threads (the machine's cores).
+/// Rounds of the machine probes, each on 1 then 2 threads.
+pub const PROBE_ROUNDS: usize = 3;
+
+/// The probes' array lengths and repetitions: the compute-bound one's array stays in the L2
+/// cache (128 KiB); the streaming one's three arrays (3 x 64 MiB) are far beyond the caches.
+/// Each takes about a second on one thread.
+pub fn probe_size(family: Family, quick: bool) -> (usize, usize) {
+    match (family, quick) {
+        (Family::ComputeProbe, false) => (1 << 14, 400),
+        (Family::ComputeProbe, true) => (1 << 12, 8),
+        (_, false) => (1 << 23, 40),
+        (_, true) => (1 << 16, 4),
+    }
+}
+
+/// The machine probes: each on 1 and on 2 threads, in rounds.
+fn probes(quick: bool) -> Vec<Case> {
+    let rounds = if quick { 1 } else { PROBE_ROUNDS };
+    let mut cases = Vec::new();
+    for round in 0..rounds {
+        for family in [Family::ComputeProbe, Family::StreamProbe] {
+            let (n, reps) = probe_size(family, quick);
+            for threads in [1, 2] {
+                cases.push(Case { family, method: Method::Flip, n, threads, steps: Some(reps), quick, round });
+            }
+        }
+    }
+    cases
+}
+
+/// Every case: the machine probes, the scaling ladder on 1 and 2 threads, the eddy pair on 1
+/// and 2 threads, and the time-to-accuracy ladders on 2 threads (the machine's cores).
 pub fn plan(options: &Options) -> Vec<Case> {
     let quick = options.quick;
     let methods = [Method::Flip, Method::Ppm];
     let sizes: &[usize] = if quick { &[16, 32] } else { &[64, 128, 256, 512, 1024] };
-    let mut cases = Vec::new();
+    let mut cases = probes(quick);
     for &method in &methods {
         for &n in sizes {
             for threads in [1, 2] {

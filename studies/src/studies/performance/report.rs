@@ -20,6 +20,9 @@ pub fn report(f: &Findings) -> Section {
         "\n## Cost against cells, speed-up, throughput\n\n".into(),
         scaling_text(f),
         scaling_table(f).markdown(),
+        "\n## What a second thread can give on this machine: two probes\n\n".into(),
+        probe_text(f),
+        probe_table(f).markdown(),
         "\n## FLIP over PPM on the eddy (50 x 50; 16 x 16 in the quick plan)\n\n".into(),
         eddy_text(),
         eddy_table(f).markdown(),
@@ -116,6 +119,35 @@ fn targets_table(targets: &[Target]) -> Table {
     targets.iter().fold(Table::new(["what", "target", "before (issue 12)", "reference", "measured", "status"]), |t, x| {
         t.row([x.what.as_str(), &x.target, &x.before, &x.reference, &x.measured, status(x)])
     })
+}
+
+fn probe_text(f: &Findings) -> String {
+    let (c, m) = (super::plan::probe_size(Family::ComputeProbe, f.quick), super::plan::probe_size(Family::StreamProbe, f.quick));
+    format!(
+        "Two loops with no simulation in them, a fixed amount of work each, timed on 1 and on 2 threads in {} rounds (the \
+         first cases of the plan) and split between the threads in fixed chunks: a compute-bound one (64 steps of a recurrence \
+         on each of {} values, {} KiB that stay in the cache; {} repetitions) and a memory-bound one (the triad a = b + s c \
+         over three arrays of {} values, {} MiB each; {} repetitions). Their speed-ups are what this machine's second thread \
+         gives arithmetic and streaming, the ceilings beside which the whole step's speed-up above is to be read: the two \
+         virtual CPUs may share one physical core.\n\n",
+        f.ceilings.first().map_or(0, |x| x.rounds),
+        c.0,
+        c.0 * 8 / 1024,
+        c.1,
+        m.0,
+        m.0 * 8 / (1024 * 1024),
+        m.1
+    )
+}
+
+fn probe_table(f: &Findings) -> Table {
+    let mut t = Table::new(["probe", "rounds", "1 thread, ms a repetition", "2 threads, ms a repetition", "speed-up"]);
+    for c in &f.ceilings {
+        let kind = if c.family == Family::ComputeProbe { "compute-bound" } else { "memory-bound" };
+        let ms = |e: Est| measured(1e3 * e.value, 1e3 * e.se);
+        t = t.row([kind.to_string(), c.rounds.to_string(), ms(c.one_s), ms(c.two_s), measured(c.speedup.value, c.speedup.se)]);
+    }
+    t
 }
 
 fn ms(x: f64) -> String {

@@ -117,15 +117,87 @@ pub fn run(case: &Case, _progress: bool) -> Result<CaseResult, StudyError> {
         .num_threads(case.threads)
         .build()
         .map_err(|e| InputError::new(format!("performance case {}: no pool of {} threads: {e}", case.id_text(), case.threads)))?;
-    pool.install(|| timed(case))
+    pool.install(|| match case.spec() {
+        Some(spec) => timed(case, spec),
+        None => Ok(probe(case)),
+    })
+}
+
+/// One repetition of a machine probe over `a` (and, streaming, `b` and `c`), split between
+/// the pool's threads in fixed chunks.
+fn probe_once(family: Family, a: &mut [f64], b: &[f64], c: &[f64]) {
+    use rayon::prelude::*;
+    const CHUNK: usize = 1 << 11;
+    if family == Family::ComputeProbe {
+        // 64 steps of a contracting recurrence per element: independent across elements (so
+        // the loop vectorises), all in registers and cache.
+        a.par_chunks_mut(CHUNK).for_each(|ch| {
+            for x in ch {
+                let mut y = *x;
+                for _ in 0..64 {
+                    y = y * 0.999 + 0.25 * y * y * 1e-3;
+                }
+                *x = y;
+            }
+        });
+    } else {
+        a.par_chunks_mut(CHUNK).zip(b.par_chunks(CHUNK).zip(c.par_chunks(CHUNK))).for_each(|(a, (b, c))| {
+            for (x, (y, z)) in a.iter_mut().zip(b.iter().zip(c)) {
+                *x = y + 0.5 * z;
+            }
+        });
+    }
+}
+
+/// A machine probe: a fixed amount of work on the pool, each repetition timed.
+fn probe(case: &Case) -> CaseResult {
+    let load_start = load_average();
+    let (w0, c0) = (Instant::now(), cpu_now());
+    let n = case.n;
+    let streaming = case.family == Family::StreamProbe;
+    let other = |k: f64| if streaming { (0..n).map(|i| (i as f64 * k).sin()).collect() } else { Vec::new() };
+    let mut a: Vec<f64> = (0..n).map(|i| 0.5 + 0.4 * (i as f64 * 0.1).sin()).collect();
+    let (b, c): (Vec<f64>, Vec<f64>) = (other(0.3), other(0.7));
+    let (start_wall_s, start_cpu_s) = (w0.elapsed().as_secs_f64(), cpu_now() - c0);
+    probe_once(case.family, &mut a, &b, &c);
+    let reps = case.steps.unwrap_or(1);
+    let (w1, c1) = (Instant::now(), cpu_now());
+    let step_wall_s: Vec<f64> = (0..reps)
+        .map(|_| {
+            let t = Instant::now();
+            probe_once(case.family, &mut a, &b, &c);
+            t.elapsed().as_secs_f64()
+        })
+        .collect();
+    let (wall_s, cpu_s) = (w1.elapsed().as_secs_f64(), cpu_now() - c1);
+    let mut h = std::hash::DefaultHasher::new();
+    a.iter().for_each(|x| x.to_bits().hash(&mut h));
+    CaseResult {
+        commit: crate::run::commit(),
+        threads: rayon::current_num_threads(),
+        cells: n,
+        particles: 0,
+        start_wall_s,
+        start_cpu_s,
+        steps: reps,
+        wall_s,
+        cpu_s,
+        step_wall_s,
+        phases: Vec::new(),
+        load_start,
+        load_end: load_average(),
+        fingerprint: format!("{:016x}", h.finish()),
+        t: 0.0,
+        accuracy: None,
+        pressure: None,
+    }
 }
 
 /// The observer of a timed run: nothing to do.
 fn quiet(_: Event, _: &State) {}
 
 /// Build, start and step the case, timing each part.
-fn timed(case: &Case) -> Result<CaseResult, StudyError> {
-    let spec = case.spec();
+fn timed(case: &Case, spec: crate::study::CaseSpec) -> Result<CaseResult, StudyError> {
     let load_start = load_average();
     let (w0, c0) = (Instant::now(), cpu_now());
     let mut sim = simulation(&spec)?;

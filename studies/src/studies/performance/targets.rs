@@ -4,7 +4,7 @@
 use super::analysis::{Est, Findings, Target};
 use super::plan::{Family, Method};
 use super::reference as r;
-use crate::study::format::fixed;
+use crate::study::format::{fixed, measured};
 
 fn target(what: &str, target: String, before: &str, reference: &str, measured: Option<(String, bool)>) -> Target {
     let (measured, met) = measured.map_or(("not in this plan".to_string(), None), |(m, ok)| (m, Some(ok)));
@@ -130,13 +130,31 @@ fn speedups(f: &Findings) -> Vec<Target> {
                 .map(|s| (format!("{} ± {}", fixed(s.speedup.value, 3), fixed(s.speedup.se, 3)), s.speedup.value >= r::TARGET_SPEEDUP));
             let what = format!("2-thread speed-up of the whole step, {} {n}^2", method.key().to_uppercase());
             let before = if method == Method::Flip { r::BEFORE_SPEEDUP } else { "not measured" };
-            target(&what, format!(">= {}", r::TARGET_SPEEDUP), before, "", measured)
+            target(&what, format!(">= {}", r::TARGET_SPEEDUP), before, &ceiling_text(f), measured)
         })
         .collect()
 }
 
+/// The machine probes' speed-ups, "this machine's second thread: compute-bound probe
+/// 1.12 ± 0.01, memory-bound 1.45 ± 0.02".
+pub(super) fn ceiling_text(f: &Findings) -> String {
+    let each: Vec<String> = f
+        .ceilings
+        .iter()
+        .map(|c| {
+            let kind = if c.family == Family::ComputeProbe { "compute-bound probe" } else { "memory-bound probe" };
+            format!("{kind} {}", measured(c.speedup.value, c.speedup.se))
+        })
+        .collect();
+    if each.is_empty() {
+        String::new()
+    } else {
+        format!("this machine's second thread: {}", each.join(", "))
+    }
+}
+
 fn bits(f: &Findings) -> Target {
-    let pairs = &f.speedups;
+    let pairs: Vec<_> = f.speedups.iter().filter(|s| !s.family.probe()).collect();
     let equal = pairs.iter().filter(|s| s.bits_equal).count();
     let measured = (!pairs.is_empty()).then(|| (format!("{equal} of {} case pairs identical", pairs.len()), equal == pairs.len()));
     target("the same bits on 1 and 2 threads", "every pair identical".into(), "identical (a test)", "", measured)
