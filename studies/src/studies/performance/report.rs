@@ -128,8 +128,8 @@ fn probe_text(f: &Findings) -> String {
          first cases of the plan) and split between the threads in fixed chunks: a compute-bound one (64 steps of a recurrence \
          on each of {} values, {} KiB that stay in the cache; {} repetitions) and a memory-bound one (the triad a = b + s c \
          over three arrays of {} values, {} MiB each; {} repetitions). Their speed-ups are what this machine's second thread \
-         gives arithmetic and streaming, the ceilings beside which the whole step's speed-up above is to be read: the two \
-         virtual CPUs may share one physical core.\n\n",
+         gives arithmetic and streaming: the ceilings beside which the whole step's speed-up above is to be read. A step's \
+         phases that run on one thread (the pressure factorisation and the triangular solves) hold it below them.\n\n",
         f.ceilings.first().map_or(0, |x| x.rounds),
         c.0,
         c.0 * 8 / 1024,
