@@ -218,11 +218,11 @@ fn scaling_steps(n: usize) -> usize {
 pub const PROBE_ROUNDS: usize = 3;
 
 /// The probes' array lengths and repetitions: the compute-bound one's array stays in the L2
-/// cache (128 KiB); the streaming one's three arrays (3 x 64 MiB) are far beyond the caches.
-/// Each takes about a second on one thread.
+/// cache (512 KiB); the streaming one's three arrays (3 x 64 MiB) are far beyond the caches.
+/// Each takes about a second on one thread (1.5 ms and 14.5 ms a repetition here).
 pub fn probe_size(family: Family, quick: bool) -> (usize, usize) {
     match (family, quick) {
-        (Family::ComputeProbe, false) => (1 << 14, 400),
+        (Family::ComputeProbe, false) => (1 << 16, 600),
         (Family::ComputeProbe, true) => (1 << 12, 8),
         (_, false) => (1 << 23, 40),
         (_, true) => (1 << 16, 4),

@@ -125,8 +125,8 @@ fn probe_text(f: &Findings) -> String {
     let (c, m) = (super::plan::probe_size(Family::ComputeProbe, f.quick), super::plan::probe_size(Family::StreamProbe, f.quick));
     format!(
         "Two loops with no simulation in them, a fixed amount of work each, timed on 1 and on 2 threads in {} rounds (the \
-         first cases of the plan) and split between the threads in fixed chunks: a compute-bound one (64 steps of a recurrence \
-         on each of {} values, {} KiB that stay in the cache; {} repetitions) and a memory-bound one (the triad a = b + s c \
+         first cases of the plan) and split between the threads in fixed chunks: a compute-bound one (64 steps of a recurrence, \
+         eight independent values at a time, on each of {} values, {} KiB that stay in the cache; {} repetitions) and a memory-bound one (the triad a = b + s c \
          over three arrays of {} values, {} MiB each; {} repetitions). Their speed-ups are what this machine's second thread \
          gives arithmetic and streaming: the ceilings beside which the whole step's speed-up above is to be read. A step's \
          phases that run on one thread (the pressure factorisation and the triangular solves) hold it below them.\n\n",

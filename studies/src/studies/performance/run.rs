@@ -129,15 +129,18 @@ fn probe_once(family: Family, a: &mut [f64], b: &[f64], c: &[f64]) {
     use rayon::prelude::*;
     const CHUNK: usize = 1 << 11;
     if family == Family::ComputeProbe {
-        // 64 steps of a contracting recurrence per element: independent across elements (so
-        // the loop vectorises), all in registers and cache.
+        // 64 steps of a contracting recurrence on each value, eight independent values at a
+        // time (so that the arithmetic units, not the latency of one chain, set the pace), all
+        // in registers and cache.
         a.par_chunks_mut(CHUNK).for_each(|ch| {
-            for x in ch {
-                let mut y = *x;
+            for block in ch.chunks_exact_mut(8) {
+                let mut y: [f64; 8] = block.try_into().expect("a block of 8");
                 for _ in 0..64 {
-                    y = y * 0.999 + 0.25 * y * y * 1e-3;
+                    for v in &mut y {
+                        *v = *v * 0.999 + 2.5e-4 * *v * *v;
+                    }
                 }
-                *x = y;
+                block.copy_from_slice(&y);
             }
         });
     } else {
