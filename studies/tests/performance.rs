@@ -137,6 +137,14 @@ fn performance_quick() {
     for e in &f.eddy {
         assert!(e.rounds == 2 && e.ratio.value > 0.0 && e.ratio.se.is_finite() && e.flip_step_s.se.is_finite(), "{e:?}");
     }
+    // Each method at its faster thread count: no thread count's time is below the chosen one.
+    for family in [Family::Eddy, Family::EddyMoving] {
+        let b = f.eddy_best(family).expect("both thread counts");
+        for e in f.eddy.iter().filter(|e| e.family == family) {
+            assert!(b.flip_step_s.value <= e.flip_step_s.value && b.ppm_step_s.value <= e.ppm_step_s.value, "{b:?} {e:?}");
+        }
+        assert!((b.ratio.value - b.flip_step_s.value / b.ppm_step_s.value).abs() <= 1e-12 * b.ratio.value);
+    }
 
     // Accuracy: the loop keeps a fraction of its energy; the wave's error is small.
     for r in &f.rows {

@@ -116,6 +116,18 @@ pub struct Speedup {
     pub bits_equal: bool,
 }
 
+/// FLIP over PPM on the eddy with each method at its faster thread count: on a 50 x 50 mesh a
+/// second thread can cost a method more than it gives in a window, and a ratio at one thread
+/// count would count that against one of them.
+#[derive(Clone, Copy, Debug, Serialize)]
+pub struct EddyBest {
+    pub flip_step_s: Est,
+    pub flip_threads: usize,
+    pub ppm_step_s: Est,
+    pub ppm_threads: usize,
+    pub ratio: Est,
+}
+
 /// What the machine's second thread gives a probe: the time of its fixed work on 1 thread over
 /// that on 2, the mean over the rounds (with one round, the pair's ratio with the repetitions'
 /// errors).
@@ -198,6 +210,15 @@ pub struct Findings {
 }
 
 impl Findings {
+    /// The eddy's FLIP over PPM with each method at its faster thread count.
+    pub fn eddy_best(&self, family: Family) -> Option<EddyBest> {
+        let of = |pick: fn(&EddyRatio) -> Est| {
+            self.eddy.iter().filter(|e| e.family == family).map(|e| (pick(e), e.threads)).min_by(|a, b| a.0.value.total_cmp(&b.0.value))
+        };
+        let ((flip, flip_threads), (ppm, ppm_threads)) = (of(|e| e.flip_step_s)?, of(|e| e.ppm_step_s)?);
+        Some(EddyBest { flip_step_s: flip, flip_threads, ppm_step_s: ppm, ppm_threads, ratio: Est::ratio(flip, ppm) })
+    }
+
     /// The case's row of the first round.
     pub fn row(&self, family: Family, method: Method, n: usize, threads: usize) -> Option<&Row> {
         self.rounds(family, method, n, threads).into_iter().next()

@@ -366,18 +366,14 @@ fn eddy_text() -> String {
 fn eddy_best_text(f: &Findings) -> String {
     let mut parts = Vec::new();
     for (family, frame) in [(Family::Eddy, "stationary"), (Family::EddyMoving, "moving")] {
-        let of = |pick: fn(&super::analysis::EddyRatio) -> Est| {
-            f.eddy.iter().filter(|e| e.family == family).map(|e| (pick(e), e.threads)).min_by(|a, b| a.0.value.total_cmp(&b.0.value))
-        };
-        let (Some((flip, tf)), Some((ppm, tp))) = (of(|e| e.flip_step_s), of(|e| e.ppm_step_s)) else { continue };
-        let ratio = Est::ratio(flip, ppm);
+        let Some(b) = f.eddy_best(family) else { continue };
         parts.push(format!(
             "{frame}: FLIP {} ms on {}, PPM {} ms on {}, ratio {}",
-            measured(1e3 * flip.value, 1e3 * flip.se),
-            threads(tf),
-            measured(1e3 * ppm.value, 1e3 * ppm.se),
-            threads(tp),
-            measured(ratio.value, ratio.se)
+            measured(1e3 * b.flip_step_s.value, 1e3 * b.flip_step_s.se),
+            threads(b.flip_threads),
+            measured(1e3 * b.ppm_step_s.value, 1e3 * b.ppm_step_s.se),
+            threads(b.ppm_threads),
+            measured(b.ratio.value, b.ratio.se)
         ));
     }
     if parts.is_empty() {
@@ -385,7 +381,7 @@ fn eddy_best_text(f: &Findings) -> String {
     }
     format!(
         "\nEach method at its faster thread count (on a 50 x 50 mesh a second thread can cost a method more than it gives, \
-         and a ratio at one thread count then counts that overhead against one of them): {}.\n",
+         and a ratio at one thread count then counts that overhead against one of them; the targets use these): {}.\n",
         parts.join("; ")
     )
 }

@@ -91,13 +91,21 @@ fn eddy(f: &Findings) -> Vec<Target> {
     [(Family::Eddy, "stationary", r::BEFORE_EDDY_RATIO[0]), (Family::EddyMoving, "moving", r::BEFORE_EDDY_RATIO[1])]
         .iter()
         .map(|&(family, frame, before)| {
-            // The quick plan's eddy is not the 50 x 50 one of the target.
-            let measured = f
-                .eddy
-                .iter()
-                .find(|e| e.family == family && e.threads == 2 && !f.quick)
-                .map(|e| (format!("{} ± {}", fixed(e.ratio.value, 3), fixed(e.ratio.se, 3)), e.ratio.value <= r::TARGET_EDDY_RATIO));
-            let what = format!("FLIP over PPM time per step, eddy {frame} frame, 2 threads");
+            // The quick plan's eddy is not the 50 x 50 one of the target. Each method at its
+            // faster thread count, so that neither is charged a slow window of the other count.
+            let two = f.eddy.iter().find(|e| e.family == family && e.threads == 2);
+            let measured = f.eddy_best(family).filter(|_| !f.quick).map(|b| {
+                let both = two.map_or(String::new(), |e| format!("; both on 2 threads: {}", measured(e.ratio.value, e.ratio.se)));
+                let on = |t: usize| format!("{t} thread{}", if t == 1 { "" } else { "s" });
+                let text = format!(
+                    "{} (FLIP on {}, PPM on {}){both}",
+                    measured(b.ratio.value, b.ratio.se),
+                    on(b.flip_threads),
+                    on(b.ppm_threads)
+                );
+                (text, b.ratio.value <= r::TARGET_EDDY_RATIO)
+            });
+            let what = format!("FLIP over PPM time per step, eddy {frame} frame, each method at its faster thread count");
             target(&what, format!("<= {}", r::TARGET_EDDY_RATIO), before, &format!("the paper: {}", r::PAPER_EDDY_RATIO), measured)
         })
         .collect()
