@@ -134,13 +134,13 @@ fn speedup(f: &Findings) -> Figure {
             Series::reference("target 1.8 (issue 12)", vec![(lo, r::TARGET_SPEEDUP), (hi, r::TARGET_SPEEDUP)]).dash(Dash::Dashed),
         ));
         series.push(("ideal".into(), Series::reference("ideal 2", vec![(lo, 2.0), (hi, 2.0)])));
-        for c in &f.ceilings {
-            let (key, kind, d) = match c.family {
-                Family::ComputeProbe => ("compute_probe", "compute-bound", Dash::Dotted),
-                _ => ("stream_probe", "memory-bound", Dash::LongDash),
-            };
-            let label = format!("this machine's second thread, {kind} probe ({} rounds)", c.rounds);
-            series.push((key.into(), Series::reference(label, vec![(lo, c.speedup.value), (hi, c.speedup.value)]).dash(d)));
+        // The probes as markers with their errors at both ends of the range, each in its own
+        // colour (set apart sideways like the methods): as lines they would lie on the target's.
+        for (k, c) in f.ceilings.iter().enumerate() {
+            let (key, kind) = if c.family == Family::ComputeProbe { ("compute_probe", "compute-bound") } else { ("stream_probe", "memory-bound") };
+            let label = format!("this machine's second thread, {kind} probe ({} rounds; no cells)", c.rounds);
+            let pts = vec![(lo, c.speedup.value), (hi, c.speedup.value)];
+            series.push((key.into(), Series::points(label, pts).errors(vec![c.speedup.se; 2]).color(2 + k)));
         }
     }
     let plot = LinePlot::new(
