@@ -97,12 +97,8 @@ fn eddy(f: &Findings) -> Vec<Target> {
             let measured = f.eddy_best(family).filter(|_| !f.quick).map(|b| {
                 let both = two.map_or(String::new(), |e| format!("; both on 2 threads: {}", measured(e.ratio.value, e.ratio.se)));
                 let on = |t: usize| format!("{t} thread{}", if t == 1 { "" } else { "s" });
-                let text = format!(
-                    "{} (FLIP on {}, PPM on {}){both}",
-                    measured(b.ratio.value, b.ratio.se),
-                    on(b.flip_threads),
-                    on(b.ppm_threads)
-                );
+                let text =
+                    format!("{} (FLIP on {}, PPM on {}){both}", measured(b.ratio.value, b.ratio.se), on(b.flip_threads), on(b.ppm_threads));
                 (text, b.ratio.value <= r::TARGET_EDDY_RATIO)
             });
             let what = format!("FLIP over PPM time per step, eddy {frame} frame, each method at its faster thread count");
