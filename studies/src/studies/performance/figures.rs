@@ -145,7 +145,7 @@ fn speedup(f: &Findings) -> Figure {
         }
     }
     let plot = LinePlot::new(
-        "2-thread speed-up of the whole step (bars: one standard error within a run)",
+        "2-thread speed-up of the whole step (bars: one standard error, within a run; the probes': between rounds)",
         Axis::log("cells (methods set apart sideways)").dodged(),
         Axis::linear("time per step on 1 thread / on 2 threads").range(0.0, 2.2),
     );
