@@ -387,8 +387,17 @@ fn eddy_best_text(f: &Findings) -> String {
 }
 
 fn eddy_table(f: &Findings) -> Table {
-    let header =
-        ["frame", "threads", "rounds", "FLIP ms a step", "PPM ms a step", "FLIP / PPM", "target", "the paper", "before (issue 12)"];
+    let header = [
+        "frame",
+        "threads",
+        "rounds",
+        "FLIP ms a step",
+        "PPM ms a step",
+        "FLIP / PPM",
+        "target (read below the table)",
+        "the paper",
+        "before (issue 12)",
+    ];
     let mut t = Table::new(header);
     for e in &f.eddy {
         let (frame, before) =
