@@ -117,13 +117,15 @@ fn performance_quick() {
     assert!(phases >= 0.8 * wall, "phases {phases} s of {wall} s");
 
     // 1 and 2 threads: the same bits for every pair of the plan.
-    assert_eq!(f.speedups.len(), 2 + 4 + 4 * 2, "probe pairs, scaling pairs, and the eddy pairs of each of the quick plan's two rounds");
+    assert_eq!(f.speedups.len(), 4 + 4 * 2, "scaling pairs, and the eddy pairs of each of the quick plan's two rounds");
     // The machine probes: a speed-up each, from the quick plan's one round, with the
     // repetitions' errors (at the quick sizes, tens of microseconds a repetition, a fork-join
     // may cost more than it saves: no bound on the value).
     assert_eq!(f.ceilings.len(), 2);
     for c in &f.ceilings {
         assert!(c.rounds == 1 && c.speedup.value > 0.0 && c.speedup.se.is_finite() && c.one_s.value > 0.0, "{c:?}");
+        let bits: Vec<&str> = f.rows.iter().filter(|r| r.family == c.family).map(|r| r.fingerprint.as_str()).collect();
+        assert!(bits.len() == 2 && bits[0] == bits[1], "{:?}: the same work on 1 and 2 threads, other bits", c.family);
     }
     assert!(
         f.speedups.iter().all(|s| s.bits_equal),

@@ -373,9 +373,10 @@ fn exponent(ladder: &[&Row], method: Method, threads: usize) -> Exponent {
     Exponent { method, threads, fit: exponent_fit(&pts), cells: (pts.first().map_or(0, |p| p.0), pts.last().map_or(0, |p| p.0)) }
 }
 
+/// The whole step's speed-ups (the machine probes' are [`Ceiling`]s).
 fn speedups(rows: &[Row]) -> Vec<Speedup> {
     rows.iter()
-        .filter(|r| r.threads == 1)
+        .filter(|r| r.threads == 1 && !r.family.probe())
         .filter_map(|one| {
             let two = rows
                 .iter()
@@ -389,6 +390,11 @@ fn speedups(rows: &[Row]) -> Vec<Speedup> {
             })
         })
         .collect()
+}
+
+/// Each row of `a` with the row of `b` from the same round (rounds `b` lacks are left out).
+fn by_round<'a>(a: impl Iterator<Item = &'a Row>, b: impl Iterator<Item = &'a Row> + Clone) -> Vec<(&'a Row, &'a Row)> {
+    a.filter_map(|x| Some((x, b.clone().find(|y| y.round == x.round)?))).collect()
 }
 
 /// One estimate from the pairs of the rounds: one pair's own (its steps' errors), or the mean
@@ -406,7 +412,7 @@ fn ceilings(f: &Findings) -> Vec<Ceiling> {
         .into_iter()
         .filter_map(|family| {
             let of = |t: usize| f.rows.iter().filter(move |r| r.family == family && r.threads == t);
-            let pairs: Vec<(&Row, &Row)> = of(1).filter_map(|a| Some((a, of(2).find(|b| b.round == a.round)?))).collect();
+            let pairs = by_round(of(1), of(2));
             Some(Ceiling {
                 family,
                 rounds: pairs.len(),
@@ -423,8 +429,7 @@ fn eddy_ratios(f: &Findings) -> Vec<EddyRatio> {
     for family in [Family::Eddy, Family::EddyMoving] {
         for threads in [1, 2] {
             let of = |m: Method| f.rows.iter().filter(move |r| r.family == family && r.method == m && r.threads == threads);
-            let pairs: Vec<(&Row, &Row)> =
-                of(Method::Flip).filter_map(|a| Some((a, of(Method::Ppm).find(|b| b.round == a.round)?))).collect();
+            let pairs = by_round(of(Method::Flip), of(Method::Ppm));
             let (Some(ratio), Some(flip_step_s), Some(ppm_step_s)) = (
                 over_rounds(&pairs, |a, b| Est::ratio(a.step_s, b.step_s)),
                 over_rounds(&pairs, |a, _| a.step_s),

@@ -137,11 +137,9 @@ fn speedup(f: &Findings) -> Figure {
         // The probes as markers with their errors at both ends of the range, each in its own
         // colour (set apart sideways like the methods): as lines they would lie on the target's.
         for (k, c) in f.ceilings.iter().enumerate() {
-            let (key, kind) =
-                if c.family == Family::ComputeProbe { ("compute_probe", "compute-bound") } else { ("stream_probe", "memory-bound") };
-            let label = format!("this machine's second thread, {kind} probe ({} rounds; no cells)", c.rounds);
+            let label = format!("this machine's second thread, {} probe ({} rounds; no cells)", c.family.probe_kind(), c.rounds);
             let pts = vec![(lo, c.speedup.value), (hi, c.speedup.value)];
-            series.push((key.into(), Series::points(label, pts).errors(vec![c.speedup.se; 2]).color(2 + k)));
+            series.push((c.family.key().into(), Series::points(label, pts).errors(vec![c.speedup.se; 2]).color(2 + k)));
         }
     }
     let plot = LinePlot::new(

@@ -71,6 +71,15 @@ impl Family {
         matches!(self, Family::ComputeProbe | Family::StreamProbe)
     }
 
+    /// What a machine probe's loop is bound by, for the report ("" for the scenes).
+    pub fn probe_kind(self) -> &'static str {
+        match self {
+            Family::ComputeProbe => "compute-bound",
+            Family::StreamProbe => "memory-bound",
+            _ => "",
+        }
+    }
+
     /// The mesh (nx, ny) of resolution n.
     pub fn mesh(self, n: usize) -> (usize, usize) {
         match self {

@@ -143,9 +143,14 @@ fn probe_text(f: &Findings) -> String {
 fn probe_table(f: &Findings) -> Table {
     let mut t = Table::new(["probe", "rounds", "1 thread, ms a repetition", "2 threads, ms a repetition", "speed-up"]);
     for c in &f.ceilings {
-        let kind = if c.family == Family::ComputeProbe { "compute-bound" } else { "memory-bound" };
         let ms = |e: Est| measured(1e3 * e.value, 1e3 * e.se);
-        t = t.row([kind.to_string(), c.rounds.to_string(), ms(c.one_s), ms(c.two_s), measured(c.speedup.value, c.speedup.se)]);
+        t = t.row([
+            c.family.probe_kind().to_string(),
+            c.rounds.to_string(),
+            ms(c.one_s),
+            ms(c.two_s),
+            measured(c.speedup.value, c.speedup.se),
+        ]);
     }
     t
 }
@@ -345,7 +350,8 @@ fn scaling_table(f: &Findings) -> Table {
 }
 
 /// "1 thread", "2 threads".
-fn threads(t: usize) -> String {
+/// "1 thread", "2 threads".
+pub(super) fn threads(t: usize) -> String {
     format!("{t} thread{}", if t == 1 { "" } else { "s" })
 }
 

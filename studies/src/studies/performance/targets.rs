@@ -96,7 +96,7 @@ fn eddy(f: &Findings) -> Vec<Target> {
             let two = f.eddy.iter().find(|e| e.family == family && e.threads == 2);
             let measured = f.eddy_best(family).filter(|_| !f.quick).map(|b| {
                 let both = two.map_or(String::new(), |e| format!("; both on 2 threads: {}", measured(e.ratio.value, e.ratio.se)));
-                let on = |t: usize| format!("{t} thread{}", if t == 1 { "" } else { "s" });
+                let on = super::report::threads;
                 let text =
                     format!("{} (FLIP on {}, PPM on {}){both}", measured(b.ratio.value, b.ratio.se), on(b.flip_threads), on(b.ppm_threads));
                 (text, b.ratio.value <= r::TARGET_EDDY_RATIO)
@@ -142,14 +142,8 @@ fn speedups(f: &Findings) -> Vec<Target> {
 /// The machine probes' speed-ups, "this machine's second thread: compute-bound probe
 /// 1.12 ± 0.01, memory-bound 1.45 ± 0.02".
 pub(super) fn ceiling_text(f: &Findings) -> String {
-    let each: Vec<String> = f
-        .ceilings
-        .iter()
-        .map(|c| {
-            let kind = if c.family == Family::ComputeProbe { "compute-bound probe" } else { "memory-bound probe" };
-            format!("{kind} {}", measured(c.speedup.value, c.speedup.se))
-        })
-        .collect();
+    let each: Vec<String> =
+        f.ceilings.iter().map(|c| format!("{} probe {}", c.family.probe_kind(), measured(c.speedup.value, c.speedup.se))).collect();
     if each.is_empty() {
         String::new()
     } else {
@@ -158,7 +152,7 @@ pub(super) fn ceiling_text(f: &Findings) -> String {
 }
 
 fn bits(f: &Findings) -> Target {
-    let pairs: Vec<_> = f.speedups.iter().filter(|s| !s.family.probe()).collect();
+    let pairs = &f.speedups;
     let equal = pairs.iter().filter(|s| s.bits_equal).count();
     let measured = (!pairs.is_empty()).then(|| (format!("{equal} of {} case pairs identical", pairs.len()), equal == pairs.len()));
     target("the same bits on 1 and 2 threads", "every pair identical".into(), "identical (a test)", "", measured)
