@@ -65,7 +65,7 @@ fn fixture(n: usize) -> Fixture {
         grid.u.set(v, scene.velocity([mesh.x[v], mesh.y[v]]));
         grid.vmass[v] = mesh.topo.vertex_cells[v].iter().map(|(c, _)| 0.25 * grid.cmass[c]).sum();
     }
-    let mut projection = Projection::new(&mesh, &geom, settings.phi_dirichlet).expect("projection");
+    let mut projection = Projection::new(&mesh, &geom, settings.phi_dirichlet, true).expect("projection");
     let mut b = grid.b.clone();
     projection.project(&geom, &grid.m, &mut b);
     grid.b = b;
@@ -149,7 +149,7 @@ fn pressure(c: &mut Criterion) {
         configure(&mut group, n);
         let f = fixture(n);
         let inputs = pressure_inputs(&f);
-        let mut sys = PressureSystem::new(f.mesh.topo.clone(), PressureSolve::Reuse);
+        let mut sys = PressureSystem::new(f.mesh.topo.clone(), PressureSolve::Reuse, Some(&f.geom));
         let mut pstar = vec![0.0; f.mesh.ncells()];
         for threads in THREADS {
             let pool = pool(threads);
@@ -199,7 +199,7 @@ fn lagrangean(c: &mut Criterion) {
         let physics = &f.settings.physics;
         let (mut lag_mesh, mut lag_geom, mut lag) = (f.mesh.clone(), f.geom.clone(), f.grid.clone());
         for (name, theta) in [("phase", 1.0), ("rest", 0.0)] {
-            let mut phase = LagrangeanPhase::new(f.mesh.topo.clone(), physics, theta, PressureSolve::Reuse);
+            let mut phase = LagrangeanPhase::new(f.mesh.topo.clone(), physics, theta, PressureSolve::Reuse, Some(&f.geom));
             let params = StepParams { dt: f.dt, theta };
             for threads in THREADS {
                 let pool = pool(threads);

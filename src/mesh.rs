@@ -509,6 +509,21 @@ pub fn corner_vectors(p: &[[f64; 2]; 4]) -> [[f64; 2]; 4] {
     a
 }
 
+/// Whether corner vectors `a` and `b` are orthogonal but for the rounding of the vertex
+/// positions (`rounding`, [`Geometry::rounding`]) in the components that `free` keeps: on a
+/// square-celled Cartesian mesh, those of the two cells on either side of an edge at its
+/// vertices, whose product vanishes for the exact positions.
+pub fn orthogonal(a: [f64; 2], b: [f64; 2], free: [bool; 2], rounding: f64) -> bool {
+    let (mut dot, mut size) = (0.0f64, 0.0f64);
+    for d in 0..2 {
+        if free[d] {
+            dot += a[d] * b[d];
+            size += a[d].abs() + b[d].abs();
+        }
+    }
+    dot.abs() <= 4.0 * rounding * size
+}
+
 /// Cell geometry of a mesh: volumes (areas per unit depth) and corner vectors.
 #[derive(Clone, Debug, Default)]
 pub struct Geometry {
@@ -516,12 +531,15 @@ pub struct Geometry {
     pub corner: Vec<[[f64; 2]; 4]>,
     /// Shortest edge of each cell (the length in the material Courant number).
     pub spacing: Vec<f64>,
+    /// The rounding of a corner vector's component: eps times the largest coordinate of a
+    /// corner (periodic shifts included).
+    pub rounding: f64,
 }
 
 impl Geometry {
     pub fn new(mesh: &Mesh) -> Geometry {
         let n = mesh.ncells();
-        let mut g = Geometry { volume: vec![0.0; n], corner: vec![[[0.0; 2]; 4]; n], spacing: vec![0.0; n] };
+        let mut g = Geometry { volume: vec![0.0; n], corner: vec![[[0.0; 2]; 4]; n], spacing: vec![0.0; n], rounding: 0.0 };
         g.update(mesh);
         g
     }
@@ -541,6 +559,8 @@ impl Geometry {
                 *h = m;
             },
         );
+        let reach = |c: usize| mesh.corners(c).iter().flatten().fold(0.0f64, |r, x| r.max(x.abs()));
+        self.rounding = f64::EPSILON * crate::parallel::max_over(mesh.ncells(), 4096, reach);
     }
 }
 
@@ -598,6 +618,28 @@ mod tests {
         let s: f64 = a.iter().map(|v| v[0].abs() + v[1].abs()).sum();
         assert!(s > 0.0);
         assert!((a.iter().map(|v| v[0]).sum::<f64>()).abs() < 1e-15);
+    }
+
+    /// Square cells of a spacing the positions round (0.08): at every shared vertex the corner
+    /// vectors of edge neighbours are orthogonal to round-off; rectangular cells' are not, nor
+    /// are diagonal neighbours'; a wall's constraint leaves them coupled.
+    #[test]
+    fn edge_neighbours_of_square_cells_have_orthogonal_corner_vectors() {
+        let periodic = Boundaries { x: [Side::Periodic, Side::Periodic], y: [Side::Periodic, Side::Periodic] };
+        for (extent, square) in [(4.0, true), (3.0, false)] {
+            let m = Mesh::uniform(50, 50, [[0.0, extent], [0.0, 4.0]], periodic);
+            let g = Geometry::new(&m);
+            for j in 0..50 {
+                for i in 0..50 {
+                    let (c, e, d) = (m.topo.cell(i, j), m.topo.cell((i + 1) % 50, j), m.topo.cell((i + 1) % 50, (j + 1) % 50));
+                    // Cell c's corners 1 and 2 are e's 0 and 3, and c's corner 2 is d's 0.
+                    assert_eq!(orthogonal(g.corner[c][1], g.corner[e][0], [true, true], g.rounding), square, "({i}, {j})");
+                    assert_eq!(orthogonal(g.corner[c][2], g.corner[e][3], [true, true], g.rounding), square, "({i}, {j})");
+                    assert!(!orthogonal(g.corner[c][2], g.corner[d][0], [true, true], g.rounding), "({i}, {j})");
+                    assert!(!orthogonal(g.corner[c][1], g.corner[e][0], [true, false], g.rounding), "({i}, {j})");
+                }
+            }
+        }
     }
 
     #[test]

@@ -7,9 +7,9 @@
 //! space; one vertex of each null mode is pinned, which fixes the mean without perturbing B.
 //! The operator depends only on the geometry: it is factorised once on an Eulerian mesh.
 
-use crate::mesh::{Geometry, Mesh, Topology};
+use crate::mesh::{orthogonal, Geometry, Mesh, Topology};
 use crate::operators::{cell_gradient, vertex_flux};
-use crate::solvers::{NotPositiveDefinite, Pattern, SparseCholesky};
+use crate::solvers::{colour_dissection, NotPositiveDefinite, Pattern, SparseCholesky};
 use crate::state::Vec3Field;
 use rayon::prelude::*;
 use std::sync::Arc;
@@ -38,7 +38,11 @@ pub struct Projection {
 }
 
 impl Projection {
-    pub fn new(mesh: &Mesh, geom: &Geometry, dirichlet: [bool; 2]) -> Result<Projection, NotPositiveDefinite> {
+    /// The operator of `mesh`; where the mesh stays put (`fixed_mesh`), the couplings that its
+    /// geometry makes zero are left out (on square cells the red and the black vertices, i + j
+    /// even or odd, do not couple: two independent blocks), and it is eliminated in the
+    /// nested-dissection order of the vertex grid, colour by colour.
+    pub fn new(mesh: &Mesh, geom: &Geometry, dirichlet: [bool; 2], fixed_mesh: bool) -> Result<Projection, NotPositiveDefinite> {
         let topo = mesh.topo.clone();
         let nv = topo.nvertices();
         let mut fixed = vec![false; nv];
@@ -70,26 +74,35 @@ impl Projection {
                 n += 1;
             }
         }
-        let mut entries = Vec::new();
-        for vs in &topo.cell_vertices {
-            for &a in vs {
-                for &b in vs {
-                    if unknown[a] != NONE && unknown[b] != NONE {
-                        entries.push((unknown[a], unknown[b]));
+        let coupled = |c: usize, k: usize, l: usize| {
+            k == l || !fixed_mesh || !orthogonal(geom.corner[c][k], geom.corner[c][l], [true, true], geom.rounding)
+        };
+        let mut couplings = Vec::new();
+        for (c, vs) in topo.cell_vertices.iter().enumerate() {
+            for k in 0..4 {
+                for l in 0..4 {
+                    if coupled(c, k, l) && unknown[vs[k]] != NONE && unknown[vs[l]] != NONE {
+                        couplings.push((vs[k], vs[l]));
                     }
                 }
             }
         }
-        let pattern = Pattern::from_entries(n, entries);
+        let pattern = Pattern::from_entries(n, couplings.iter().map(|&(a, b)| (unknown[a], unknown[b])));
+        let extent = topo.axes.map(|a| a.vertices());
+        let order: Vec<usize> = colour_dissection(extent, topo.axes.map(|a| a.periodic), couplings.iter().copied())
+            .into_iter()
+            .filter_map(|v| (unknown[v] != NONE).then_some(unknown[v]))
+            .collect();
         let element = topo
             .cell_vertices
             .iter()
-            .map(|vs| {
+            .enumerate()
+            .map(|(c, vs)| {
                 let mut e = [[NONE; 4]; 4];
                 for k in 0..4 {
                     for l in 0..4 {
                         let (a, b) = (unknown[vs[k]], unknown[vs[l]]);
-                        if a != NONE && b != NONE && a >= b {
+                        if a != NONE && b != NONE && a >= b && coupled(c, k, l) {
                             e[k][l] = pattern.position(a, b);
                         }
                     }
@@ -99,7 +112,7 @@ impl Projection {
             .collect();
         let nc = topo.ncells();
         let mut p = Projection {
-            solver: SparseCholesky::new(pattern),
+            solver: SparseCholesky::with_order(pattern, Some(&order)),
             unknown,
             element,
             rhs: vec![0.0; n],
@@ -233,4 +246,41 @@ pub fn divergence_max(topo: &Topology, geom: &Geometry, dirichlet: [bool; 2], b:
             flux[v].abs() / dual * h / bmax
         })
         .reduce(|| 0.0, f64::max)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::mesh::{Boundaries, Side};
+
+    /// On square cells the operator's couplings of the red and the black vertices are
+    /// round-off of zero: left out, the two colours are two blocks (walls or not: phi is free
+    /// there), and the projected field is that of the whole operator to round-off, with no
+    /// vertex divergence left.
+    #[test]
+    fn square_cells_project_in_two_blocks_with_the_same_field() {
+        for x in [Side::Periodic, Side::Wall] {
+            let mesh = Mesh::uniform(50, 50, [[0.0, 4.0], [0.0, 4.0]], Boundaries { x: [x, x], y: [Side::Periodic, Side::Periodic] });
+            let geom = Geometry::new(&mesh);
+            let nc = mesh.ncells();
+            let mut m = Vec3Field::zeros(nc);
+            for c in 0..nc {
+                let (i, j) = mesh.topo.cell_ij(c);
+                m.set(c, [(0.3 * i as f64).sin() + 0.2 * (0.7 * j as f64).cos(), (0.5 * (i + 2 * j) as f64).cos(), 0.0]);
+            }
+            let project = |fixed_mesh: bool| {
+                let mut p = Projection::new(&mesh, &geom, [false, false], fixed_mesh).expect("positive definite");
+                let mut b = Vec3Field::zeros(nc);
+                p.project(&geom, &m, &mut b);
+                (b, p.solver.blocks())
+            };
+            let ((whole, one), (split, two)) = (project(false), project(true));
+            assert_eq!((one, two), (1, 2), "x {x:?}");
+            let err = (0..nc).fold(0.0f64, |a, c| a.max((whole.x[c] - split.x[c]).abs()).max((whole.y[c] - split.y[c]).abs()));
+            assert!(err < 1e-13, "x {x:?}: {err:e}");
+            let mut scratch = vec![0.0; mesh.nvertices()];
+            let div = divergence_max(&mesh.topo, &geom, [false, false], &split, &mut scratch);
+            assert!(div < 1e-12, "x {x:?}: divergence {div:e}");
+        }
+    }
 }

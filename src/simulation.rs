@@ -262,16 +262,19 @@ impl Simulation {
         let mesh = settings.mesh();
         let geom = Geometry::new(&mesh);
         let physics = &settings.physics;
+        // The mesh stays put under Eulerian motion: its geometry prunes the implicit systems.
+        let fixed = settings.motion == Motion::Eulerian;
         let projection = if physics.field.in_plane() {
             Some(
-                Projection::new(&mesh, &geom, settings.phi_dirichlet)
+                Projection::new(&mesh, &geom, settings.phi_dirichlet, fixed)
                     .map_err(|_| InputError::new("mesh: the projection operator is singular for these boundaries"))?,
             )
         } else {
             None
         };
         let grid = GridState::new(mesh.ncells(), mesh.nvertices());
-        let phase = LagrangeanPhase::new(mesh.topo.clone(), physics, settings.method.theta, settings.method.pressure_solve);
+        let phase =
+            LagrangeanPhase::new(mesh.topo.clone(), physics, settings.method.theta, settings.method.pressure_solve, fixed.then_some(&geom));
         let mut columns: Vec<String> = HISTORY_COLUMNS.iter().map(|s| s.to_string()).collect();
         columns.extend(scene.history_columns().iter().map(|s| s.to_string()));
         let diagnostics = Diagnostics::new(&mesh, settings.phi_dirichlet);

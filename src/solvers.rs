@@ -14,6 +14,7 @@ use faer::sparse::linalg::cholesky::{
 use faer::sparse::linalg::SupernodalThreshold;
 use faer::sparse::{Pair, SparseColMatRef, SymbolicSparseColMat};
 use faer::{Conj, MatMut, MatRef, Par, Side};
+use rayon::prelude::*;
 use std::sync::Mutex;
 
 pub mod gauss_seidel;
@@ -81,6 +82,30 @@ pub fn grid_dissection(extent: [usize; 2], periodic: [bool; 2]) -> Vec<usize> {
     order
 }
 
+/// [`grid_dissection`] for a grid whose `couplings` join points of one colour (the parity of
+/// i + j) and seldom two of different colours (the red and the black cells of a square-celled
+/// mesh, coupled only along walls): the red points, the black ones, then every point coupled
+/// across the colours, each in the dissection's order. The two colours' separators are half
+/// as long, and without couplings across the colours they are two independent pieces. Where
+/// most points couple across, the plain dissection.
+pub fn colour_dissection(extent: [usize; 2], periodic: [bool; 2], couplings: impl IntoIterator<Item = (usize, usize)>) -> Vec<usize> {
+    let n = extent[0] * extent[1];
+    let colour = |p: usize| (p % extent[0] + p / extent[0]) % 2;
+    let mut across = vec![false; n];
+    for (a, b) in couplings {
+        if colour(a) != colour(b) {
+            across[a] = true;
+            across[b] = true;
+        }
+    }
+    let order = grid_dissection(extent, periodic);
+    if 2 * across.iter().filter(|&&a| a).count() > n {
+        return order;
+    }
+    let class = |p: usize| if across[p] { 2 } else { colour(p) };
+    (0..3).flat_map(|k| order.iter().copied().filter(move |&p| class(p) == k)).collect()
+}
+
 /// Largest box that [`grid_dissection`] does not cut.
 const DISSECTION_LEAF: usize = 16;
 
@@ -135,19 +160,45 @@ fn dissect(b: GridBox, nx: usize, order: &mut Vec<usize>) {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct NotPositiveDefinite;
 
-/// Sparse SPD system `A x = b` with fixed pattern, refactorised when its values change.
+/// Sparse Cholesky factorisation of a symmetric positive-definite matrix with a fixed pattern.
+/// Where the pattern's graph falls apart into independent pieces of at least [`SPLIT_MIN`]
+/// unknowns (the red and the black cells of a square-celled Cartesian mesh), each piece is a
+/// block with its own factor, and the blocks are factorised and solved on the rayon pool side
+/// by side; the block structure depends only on the pattern, so the bits do not depend on the
+/// thread count.
 pub struct SparseCholesky {
     pattern: Pattern,
-    symbolic: SymbolicCholesky<usize>,
     /// Values of A (lower triangle, in pattern order).
     pub values: Vec<f64>,
-    factor: Vec<f64>,
-    factor_stack: MemBuffer,
-    solve_stack: MemBuffer,
+    blocks: Vec<Block>,
     factored: bool,
     /// Values of A at the last numeric factorisation: the matrix the factor is of.
     factored_values: Vec<f64>,
     cg_stack: MemBuffer,
+}
+
+/// Independent pieces of the matrix smaller than this stay in one block: a piece's own pass
+/// on the pool costs more than it saves below a few thousand unknowns.
+pub const SPLIT_MIN: usize = 1024;
+
+/// A diagonal block of the matrix, factorised on its own: local unknown k is `unknowns[k]`.
+struct Block {
+    unknowns: Vec<usize>,
+    /// Position in the matrix's values of each of the block's values.
+    positions: Vec<usize>,
+    pattern: Pattern,
+    symbolic: SymbolicCholesky<usize>,
+    values: Vec<f64>,
+    factor: Vec<f64>,
+    factor_stack: MemBuffer,
+    /// The block's right-hand side and triangular-solve scratch (the preconditioner is called
+    /// through a shared reference).
+    work: Mutex<Work>,
+}
+
+struct Work {
+    rhs: Vec<f64>,
+    stack: MemBuffer,
 }
 
 /// Size of a Cholesky factor: entries of L (diagonal included), the multiply-subtract
@@ -160,51 +211,141 @@ pub struct FactorSize {
     pub supernodes: usize,
 }
 
-impl SparseCholesky {
-    /// Factorisation with faer's approximate-minimum-degree ordering.
-    pub fn new(pattern: Pattern) -> SparseCholesky {
-        SparseCholesky::with_order(pattern, None)
+/// The connected components of a pattern's graph, each as its unknowns in ascending order,
+/// ordered by their first unknown.
+fn components(pattern: &Pattern) -> Vec<Vec<usize>> {
+    let n = pattern.dim();
+    let mut parent: Vec<usize> = (0..n).collect();
+    let root = |parent: &mut Vec<usize>, mut v: usize| {
+        while parent[v] != v {
+            parent[v] = parent[parent[v]];
+            v = parent[v];
+        }
+        v
+    };
+    let (col_ptr, row_idx) = (pattern.symbolic.col_ptr(), pattern.symbolic.row_idx());
+    for c in 0..n {
+        for &r in &row_idx[col_ptr[c]..col_ptr[c + 1]] {
+            let (a, b) = (root(&mut parent, r), root(&mut parent, c));
+            parent[a.max(b)] = a.min(b);
+        }
     }
+    let mut index = vec![usize::MAX; n];
+    let mut pieces: Vec<Vec<usize>> = Vec::new();
+    for v in 0..n {
+        let r = root(&mut parent, v);
+        if index[r] == usize::MAX {
+            index[r] = pieces.len();
+            pieces.push(Vec::new());
+        }
+        pieces[index[r]].push(v);
+    }
+    pieces
+}
 
-    /// Factorisation with a given elimination order (`order[k]` is the unknown eliminated k-th,
-    /// a permutation of `0..n`), or faer's approximate minimum degree for `None`.
-    pub fn with_order(pattern: Pattern, order: Option<&[usize]>) -> SparseCholesky {
-        // faer's supernodal factorisation at every size: its heuristic picks the simplicial one
-        // below ~100^2 cells, where the supernodal one is faster (pressure system at 64 x 32,
-        // callgrind: 21.4 M -> 9.5 M instructions per numeric factorisation; at 64^2 on a busy
-        // machine 12 ms -> 2.4 ms per assembly + factorisation + solve). From 128^2 up faer
-        // already chooses it.
-        let params =
-            CholeskySymbolicParams { supernodal_flop_ratio_threshold: SupernodalThreshold::FORCE_SUPERNODAL, ..Default::default() };
-        let inverse = order.map(|fwd| {
-            let mut inv = vec![usize::MAX; fwd.len()];
-            for (k, &i) in fwd.iter().enumerate() {
-                inv[i] = k;
-            }
-            inv
-        });
-        let ordering = match (order, &inverse) {
-            (Some(fwd), Some(inv)) => SymmetricOrdering::Custom(PermRef::new_checked(fwd, inv, pattern.dim())),
-            _ => SymmetricOrdering::Amd,
-        };
-        let symbolic = factorize_symbolic_cholesky(pattern.symbolic.as_ref(), Side::Lower, ordering, params).expect("symbolic Cholesky");
-        let factor = vec![0.0; symbolic.len_val()];
+/// faer's supernodal symbolic factorisation in a given order, or its approximate minimum
+/// degree for `None`.
+fn symbolic_cholesky(pattern: &Pattern, order: Option<&[usize]>) -> SymbolicCholesky<usize> {
+    // faer's supernodal factorisation at every size: its heuristic picks the simplicial one
+    // below ~100^2 cells, where the supernodal one is faster (pressure system at 64 x 32,
+    // callgrind: 21.4 M -> 9.5 M instructions per numeric factorisation; at 64^2 on a busy
+    // machine 12 ms -> 2.4 ms per assembly + factorisation + solve). From 128^2 up faer
+    // already chooses it.
+    let params = CholeskySymbolicParams { supernodal_flop_ratio_threshold: SupernodalThreshold::FORCE_SUPERNODAL, ..Default::default() };
+    let inverse = order.map(|fwd| {
+        let mut inv = vec![usize::MAX; fwd.len()];
+        for (k, &i) in fwd.iter().enumerate() {
+            inv[i] = k;
+        }
+        inv
+    });
+    let ordering = match (order, &inverse) {
+        (Some(fwd), Some(inv)) => SymmetricOrdering::Custom(PermRef::new_checked(fwd, inv, pattern.dim())),
+        _ => SymmetricOrdering::Amd,
+    };
+    factorize_symbolic_cholesky(pattern.symbolic.as_ref(), Side::Lower, ordering, params).expect("symbolic Cholesky")
+}
+
+impl Block {
+    /// The block of the matrix `whole` on `unknowns` (ascending, closed under its couplings),
+    /// eliminated in the order that `order` (of all the unknowns) gives them.
+    fn new(whole: &Pattern, unknowns: Vec<usize>, order: Option<&[usize]>) -> Block {
+        let mut local = vec![usize::MAX; whole.dim()];
+        for (k, &u) in unknowns.iter().enumerate() {
+            local[u] = k;
+        }
+        let (col_ptr, row_idx) = (whole.symbolic.col_ptr(), whole.symbolic.row_idx());
+        let entries = || unknowns.iter().flat_map(|&c| (col_ptr[c]..col_ptr[c + 1]).map(move |k| (k, row_idx[k], c)));
+        let pattern = Pattern::from_entries(unknowns.len(), entries().map(|(_, r, c)| (local[r], local[c])));
+        let mut positions = vec![0; pattern.nnz()];
+        for (k, r, c) in entries() {
+            positions[pattern.position(local[r], local[c])] = k;
+        }
+        let order: Option<Vec<usize>> = order.map(|o| o.iter().filter(|&&u| local[u] != usize::MAX).map(|&u| local[u]).collect());
+        let symbolic = symbolic_cholesky(&pattern, order.as_deref());
         let factor_stack = MemBuffer::new(symbolic.factorize_numeric_llt_scratch::<f64>(Par::rayon(0), Default::default()));
-        let solve_stack = MemBuffer::new(symbolic.solve_in_place_scratch::<f64>(1, Par::Seq));
-        let values = vec![0.0; pattern.nnz()];
-        let cg_stack = {
-            let product: &mut Apply<'_> = &mut |x, y| pattern.apply(&values, x, y);
-            let op = FnOperator { n: pattern.dim(), apply: Mutex::new(product) };
-            let precond = FactorPreconditioner { llt: LltRef::new(&symbolic, &factor), symbolic: &symbolic };
-            MemBuffer::new(conjugate_gradient_scratch(&precond, &op, 1, Par::Seq))
-        };
-        let factored_values = values.clone();
-        SparseCholesky { pattern, symbolic, values, factor, factor_stack, solve_stack, factored: false, factored_values, cg_stack }
+        let work = Work { rhs: vec![0.0; unknowns.len()], stack: MemBuffer::new(symbolic.solve_in_place_scratch::<f64>(1, Par::Seq)) };
+        Block {
+            factor: vec![0.0; symbolic.len_val()],
+            values: vec![0.0; pattern.nnz()],
+            unknowns,
+            positions,
+            pattern,
+            symbolic,
+            factor_stack,
+            work: Mutex::new(work),
+        }
     }
 
-    /// Entries, operations and supernodes of the factor.
-    pub fn factor_size(&self) -> FactorSize {
-        let mut counts = vec![0usize; self.dim()];
+    /// Numeric factorisation of the block of `values` (the whole matrix's), on the current pool.
+    fn factorize(&mut self, values: &[f64]) -> Result<(), NotPositiveDefinite> {
+        for (v, &k) in self.values.iter_mut().zip(&self.positions) {
+            *v = values[k];
+        }
+        let par = Par::rayon(0);
+        // The scratch was sized for the pool it was built on; a larger pool may need more.
+        let need = self.symbolic.factorize_numeric_llt_scratch::<f64>(par, Default::default());
+        if need.size_bytes() > self.factor_stack.len() {
+            self.factor_stack = MemBuffer::new(need);
+        }
+        let a = SparseColMatRef::new(self.pattern.symbolic.as_ref(), &self.values);
+        let stack = MemStack::new(&mut self.factor_stack);
+        let r = self.symbolic.factorize_numeric_llt::<f64>(
+            &mut self.factor,
+            a,
+            Side::Lower,
+            LltRegularization::default(),
+            par,
+            stack,
+            Default::default(),
+        );
+        r.map(|_| ()).map_err(|_| NotPositiveDefinite)
+    }
+
+    /// The block's part of A^-1 x into its own right-hand side (sequential: faer's parallel
+    /// triangular solves change the bits with the thread count, notes/solvers.md).
+    fn solve(&self, x: &[f64]) {
+        let mut work = self.work.lock().expect("block lock");
+        let Work { rhs, stack } = &mut *work;
+        for (r, &u) in rhs.iter_mut().zip(&self.unknowns) {
+            *r = x[u];
+        }
+        let n = rhs.len();
+        let llt = LltRef::new(&self.symbolic, &self.factor);
+        llt.solve_in_place_with_conj(Conj::No, MatMut::from_column_major_slice_mut(rhs, n, 1), Par::Seq, MemStack::new(stack));
+    }
+
+    /// The block's part of the last [`Self::solve`] into `x`.
+    fn scatter(&self, x: &mut [f64]) {
+        let work = self.work.lock().expect("block lock");
+        for (r, &u) in work.rhs.iter().zip(&self.unknowns) {
+            x[u] = *r;
+        }
+    }
+
+    /// Entries of L in each column (diagonal included), and the number of supernodes.
+    fn column_counts(&self) -> (Vec<usize>, usize) {
+        let mut counts = vec![0usize; self.unknowns.len()];
         let supernodes = match self.symbolic.raw() {
             SymbolicCholeskyRaw::Supernodal(s) => {
                 for k in 0..s.n_supernodes() {
@@ -224,8 +365,51 @@ impl SparseCholesky {
                 0
             }
         };
-        let flops = counts.iter().map(|&c| (c * (c + 1) / 2 + c) as f64).sum();
-        FactorSize { nnz: counts.iter().sum(), flops, supernodes }
+        (counts, supernodes)
+    }
+}
+
+impl SparseCholesky {
+    /// Factorisation with faer's approximate-minimum-degree ordering.
+    pub fn new(pattern: Pattern) -> SparseCholesky {
+        SparseCholesky::with_order(pattern, None)
+    }
+
+    /// Factorisation with a given elimination order (`order[k]` is the unknown eliminated k-th,
+    /// a permutation of `0..n`), or faer's approximate minimum degree for `None`; each block
+    /// keeps the order of its unknowns.
+    pub fn with_order(pattern: Pattern, order: Option<&[usize]>) -> SparseCholesky {
+        let mut pieces = components(&pattern);
+        if pieces.len() == 1 || pieces.iter().any(|p| p.len() < SPLIT_MIN) {
+            pieces = vec![(0..pattern.dim()).collect()];
+        }
+        let blocks: Vec<Block> = pieces.into_iter().map(|unknowns| Block::new(&pattern, unknowns, order)).collect();
+        let values = vec![0.0; pattern.nnz()];
+        let cg_stack = {
+            let product: &mut Apply<'_> = &mut |x, y| pattern.apply(&values, x, y);
+            let op = FnOperator { n: pattern.dim(), apply: Mutex::new(product) };
+            let precond = FactorPreconditioner { blocks: &blocks, n: pattern.dim() };
+            MemBuffer::new(conjugate_gradient_scratch(&precond, &op, 1, Par::Seq))
+        };
+        let factored_values = values.clone();
+        SparseCholesky { pattern, values, blocks, factored: false, factored_values, cg_stack }
+    }
+
+    /// Entries, operations and supernodes of the factor (of every block).
+    pub fn factor_size(&self) -> FactorSize {
+        let mut size = FactorSize { nnz: 0, flops: 0.0, supernodes: 0 };
+        for block in &self.blocks {
+            let (counts, supernodes) = block.column_counts();
+            size.nnz += counts.iter().sum::<usize>();
+            size.flops += counts.iter().map(|&c| (c * (c + 1) / 2 + c) as f64).sum::<f64>();
+            size.supernodes += supernodes;
+        }
+        size
+    }
+
+    /// The number of blocks factorised apart.
+    pub fn blocks(&self) -> usize {
+        self.blocks.len()
     }
 
     pub fn pattern(&self) -> &Pattern {
@@ -236,33 +420,23 @@ impl SparseCholesky {
         self.pattern.dim()
     }
 
-    /// Numeric factorisation of the current values, on the current rayon pool. faer splits the
-    /// supernodes' dense updates by output block, so the bits do not depend on the thread count.
-    /// Uniform flow, 2 threads, pressure phase per step: 256^2 and 512^2 unchanged, 1024^2
-    /// 4.62-4.65 s sequential against 3.03-3.07 s (and 4.51 against 4.78 s on 1 thread).
+    /// Numeric factorisation of the current values, on the current rayon pool, the blocks side
+    /// by side. faer splits the supernodes' dense updates by output block, so the bits do not
+    /// depend on the thread count. Uniform flow, 2 threads, pressure phase per step: 256^2 and
+    /// 512^2 unchanged, 1024^2 4.62-4.65 s sequential against 3.03-3.07 s (and 4.51 against
+    /// 4.78 s on 1 thread).
     pub fn factorize(&mut self) -> Result<(), NotPositiveDefinite> {
-        let par = Par::rayon(0);
-        // The scratch was sized for the pool it was built on; a larger pool may need more.
-        let need = self.symbolic.factorize_numeric_llt_scratch::<f64>(par, Default::default());
-        if need.size_bytes() > self.factor_stack.len() {
-            self.factor_stack = MemBuffer::new(need);
-        }
-        let a = SparseColMatRef::new(self.pattern.symbolic.as_ref(), &self.values);
-        let stack = MemStack::new(&mut self.factor_stack);
-        let r = self.symbolic.factorize_numeric_llt::<f64>(
-            &mut self.factor,
-            a,
-            Side::Lower,
-            LltRegularization::default(),
-            par,
-            stack,
-            Default::default(),
-        );
+        let values = &self.values;
+        let r = if self.blocks.len() == 1 {
+            self.blocks[0].factorize(values)
+        } else {
+            self.blocks.par_iter_mut().try_for_each(|b| b.factorize(values))
+        };
         self.factored = r.is_ok();
         if self.factored {
             self.factored_values.copy_from_slice(&self.values);
         }
-        r.map(|_| ()).map_err(|_| NotPositiveDefinite)
+        r
     }
 
     /// The values of A that the current factor is of (`None` before a factorisation).
@@ -279,16 +453,17 @@ impl SparseCholesky {
 
     /// Solve A x = b for the current values of A by conjugate gradients (faer's) preconditioned
     /// with the last factorisation, of earlier values, from the guess in `x` until
-    /// ||b - A x|| <= tol ||b|| or `max_iter` iterations. Sequential, so the bits do not depend
-    /// on the thread count. (Always a guess: faer 0.24.4's conjugate gradients leave their
-    /// residual uninitialised for `InitialGuessStatus::Zero`.)
+    /// ||b - A x|| <= tol ||b|| or `max_iter` iterations. The iteration is sequential and the
+    /// blocks' solves are each sequential, so the bits do not depend on the thread count.
+    /// (Always a guess: faer 0.24.4's conjugate gradients leave their residual uninitialised
+    /// for `InitialGuessStatus::Zero`.)
     pub fn solve_preconditioned(&mut self, b: &[f64], x: &mut [f64], tol: f64, max_iter: usize) -> CgReport {
         assert!(self.factored, "preconditioned solve before a factorisation");
         let n = b.len();
         let (pattern, values) = (&self.pattern, &self.values);
         let product: &mut Apply<'_> = &mut |x, y| pattern.apply(values, x, y);
         let op = FnOperator { n, apply: Mutex::new(product) };
-        let precond = FactorPreconditioner { llt: LltRef::new(&self.symbolic, &self.factor), symbolic: &self.symbolic };
+        let precond = FactorPreconditioner { blocks: &self.blocks, n };
         faer_cg(&precond, &op, b, x, tol, max_iter, &mut self.cg_stack).unwrap_or_else(|iterations| CgReport {
             iterations,
             relative_residual: f64::NAN,
@@ -296,14 +471,10 @@ impl SparseCholesky {
         })
     }
 
-    /// Solve in place with the current factorisation (sequential: faer's parallel triangular
-    /// solves change the bits with the thread count, notes/solvers.md).
+    /// Solve in place with the current factorisation.
     pub fn solve_in_place(&mut self, rhs: &mut [f64]) {
         assert!(self.factored, "solve before factorisation");
-        let n = rhs.len();
-        let mat = MatMut::from_column_major_slice_mut(rhs, n, 1);
-        let llt = LltRef::new(&self.symbolic, &self.factor);
-        llt.solve_in_place_with_conj(Conj::No, mat, Par::Seq, MemStack::new(&mut self.solve_stack));
+        solve_blocks(&self.blocks, rhs);
     }
 
     /// y = A x with the stored values (both triangles).
@@ -312,31 +483,45 @@ impl SparseCholesky {
     }
 }
 
-/// z = (L L^T)^-1 r with a Cholesky factor (of a nearby matrix), as faer's preconditioner.
+/// x <- A^-1 x with the blocks' factors, side by side on the pool.
+fn solve_blocks(blocks: &[Block], x: &mut [f64]) {
+    if blocks.len() == 1 {
+        blocks[0].solve(x);
+    } else {
+        let x: &[f64] = x;
+        blocks.par_iter().for_each(|b| b.solve(x));
+    }
+    for b in blocks {
+        b.scatter(x);
+    }
+}
+
+/// z = (L L^T)^-1 r with the blocks' Cholesky factors (of a nearby matrix), as faer's
+/// preconditioner.
 struct FactorPreconditioner<'a> {
-    llt: LltRef<'a, usize, f64>,
-    symbolic: &'a SymbolicCholesky<usize>,
+    blocks: &'a [Block],
+    n: usize,
 }
 
 impl std::fmt::Debug for FactorPreconditioner<'_> {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("FactorPreconditioner").field("n", &self.symbolic.nrows()).finish()
+        f.debug_struct("FactorPreconditioner").field("n", &self.n).field("blocks", &self.blocks.len()).finish()
     }
 }
 
 impl LinOp<f64> for FactorPreconditioner<'_> {
-    fn apply_scratch(&self, rhs_ncols: usize, par: Par) -> StackReq {
-        self.symbolic.solve_in_place_scratch::<f64>(rhs_ncols, par)
+    fn apply_scratch(&self, _rhs_ncols: usize, _par: Par) -> StackReq {
+        StackReq::EMPTY
     }
     fn nrows(&self) -> usize {
-        self.symbolic.nrows()
+        self.n
     }
     fn ncols(&self) -> usize {
-        self.symbolic.nrows()
+        self.n
     }
-    fn apply(&self, mut out: MatMut<'_, f64>, rhs: MatRef<'_, f64>, par: Par, stack: &mut MemStack) {
+    fn apply(&self, mut out: MatMut<'_, f64>, rhs: MatRef<'_, f64>, _par: Par, _stack: &mut MemStack) {
         out.copy_from(rhs);
-        self.llt.solve_in_place_with_conj(Conj::No, out, par, stack);
+        solve_blocks(self.blocks, column_mut(out));
     }
     fn conj_apply(&self, out: MatMut<'_, f64>, rhs: MatRef<'_, f64>, par: Par, stack: &mut MemStack) {
         self.apply(out, rhs, par, stack);
@@ -521,6 +706,13 @@ pub fn conjugate_gradient(
 mod tests {
     use super::*;
 
+    impl SparseCholesky {
+        /// Every block's factor, block after block, as bits.
+        fn factor_bits(&self) -> Vec<u64> {
+            self.blocks.iter().flat_map(|b| b.factor.iter().map(|v| v.to_bits())).collect()
+        }
+    }
+
     fn laplacian(n: usize, shift: f64) -> SparseCholesky {
         let entries: Vec<(usize, usize)> = (1..n).map(|i| (i, i - 1)).collect();
         let mut s = SparseCholesky::new(Pattern::from_entries(n, entries));
@@ -590,11 +782,10 @@ mod tests {
                 s.solve_in_place(&mut b);
                 let err = b.iter().zip(&x).fold(0.0f64, |a, (u, v)| a.max((u - v).abs()));
                 assert!(err < 1e-10, "{threads} threads: solve error {err:e}");
-                s.factor
+                s.factor_bits()
             })
         };
-        let (one, two) = (factor_on(1), factor_on(2));
-        assert!(one.iter().zip(&two).all(|(a, b)| a.to_bits() == b.to_bits()));
+        assert_eq!(factor_on(1), factor_on(2));
     }
 
     #[test]

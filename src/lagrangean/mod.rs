@@ -60,12 +60,12 @@ pub struct LagrangeanPhase {
 }
 
 impl LagrangeanPhase {
-    pub fn new(topo: Arc<Topology>, physics: &Physics, theta: f64, solve: PressureSolve) -> LagrangeanPhase {
+    pub fn new(topo: Arc<Topology>, physics: &Physics, theta: f64, solve: PressureSolve, fixed: Option<&Geometry>) -> LagrangeanPhase {
         let nc = topo.ncells();
         let nv = topo.nvertices();
         let implicit = theta > 0.0 || physics.lambda.is_some();
         LagrangeanPhase {
-            pressure: implicit.then(|| PressureSystem::new(topo.clone(), solve)),
+            pressure: implicit.then(|| PressureSystem::new(topo.clone(), solve, fixed)),
             resistive: physics.eta.map(|_| Resistive::new(nc, nv)),
             ptot: vec![0.0; nc],
             stiffness: vec![0.0; nc],

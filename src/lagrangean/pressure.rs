@@ -18,11 +18,11 @@
 //! is refactorised when they take more than [`REFACTOR_AFTER`] iterations, and solved directly
 //! for a while where even a factor one step old is not close enough ([`Plan`]).
 
-use crate::mesh::{Geometry, Topology};
+use crate::mesh::{orthogonal, Geometry, Topology};
 use crate::parallel;
 pub use crate::scene::file::PressureSolve;
 use crate::solvers::gauss_seidel::{GaussSeidel, Grid};
-use crate::solvers::{grid_dissection, CgReport, FactorSize, NotPositiveDefinite, Pattern, SparseCholesky};
+use crate::solvers::{colour_dissection, CgReport, FactorSize, NotPositiveDefinite, Pattern, SparseCholesky};
 use crate::state::Vec3Field;
 use std::sync::Arc;
 
@@ -63,23 +63,38 @@ struct Terms {
 }
 
 impl Terms {
-    fn new(topo: &Topology, pattern: &Pattern) -> Terms {
-        let nnz = pattern.nnz();
-        let mut by_value: Vec<(usize, Term)> = Vec::new();
+    /// Every term dt / m_v (a_kv . a_lv) of the lower triangle in the order of a scatter over
+    /// the vertices, but those that the fixed geometry `fixed` makes zero: on a square-celled
+    /// Cartesian mesh the corner vectors of the cells on either side of an edge are orthogonal
+    /// at its vertices, so that the red cells (i + j even) couple only to red ones, and the
+    /// black to black, but along walls (there the constrained component drops out).
+    fn scatter_order(topo: &Topology, fixed: Option<&Geometry>) -> Vec<Term> {
+        let mut terms = Vec::new();
         for (v, inc) in topo.vertex_cells.iter().enumerate() {
+            let fix = topo.constraint[v].fix;
             for k in 0..inc.len {
                 for l in 0..inc.len {
-                    if inc.cell[k] >= inc.cell[l] {
-                        let term = Term {
+                    let (ck, cl) = (inc.cell[k], inc.cell[l]);
+                    let zero =
+                        |g: &Geometry| orthogonal(g.corner[ck][inc.corner[k]], g.corner[cl][inc.corner[l]], [!fix[0], !fix[1]], g.rounding);
+                    if ck >= cl && (ck == cl || !fixed.is_some_and(zero)) {
+                        terms.push(Term {
                             vertex: v as u32,
-                            cells: [inc.cell[k] as u32, inc.cell[l] as u32],
+                            cells: [ck as u32, cl as u32],
                             corners: [inc.corner[k] as u8, inc.corner[l] as u8],
-                        };
-                        by_value.push((pattern.position(inc.cell[k], inc.cell[l]), term));
+                        });
                     }
                 }
             }
         }
+        terms
+    }
+
+    /// The terms (in the scatter's order) grouped by the value of `pattern` they add to.
+    fn new(nc: usize, terms: Vec<Term>, pattern: &Pattern) -> Terms {
+        let nnz = pattern.nnz();
+        let mut by_value: Vec<(usize, Term)> =
+            terms.into_iter().map(|t| (pattern.position(t.cells[0] as usize, t.cells[1] as usize), t)).collect();
         // A stable sort keeps each value's terms in the scatter's order.
         by_value.sort_by_key(|&(e, _)| e);
         let mut start = vec![0u32; nnz + 1];
@@ -90,7 +105,7 @@ impl Terms {
             start[e + 1] += start[e];
         }
         let mut diagonal_of = vec![u32::MAX; nnz];
-        for c in 0..topo.ncells() {
+        for c in 0..nc {
             diagonal_of[pattern.position(c, c)] = c as u32;
         }
         Terms { start, terms: by_value.into_iter().map(|(_, t)| t).collect(), diagonal_of }
@@ -174,30 +189,21 @@ pub struct SavedSystem {
 impl PressureSystem {
     /// The system eliminated in the nested-dissection order of the cell grid: its factorisation
     /// is 18-25% faster than in faer's minimum-degree order at 256^2 and 1024^2 (notes/pressure.md).
-    pub fn new(topo: Arc<Topology>, how: PressureSolve) -> PressureSystem {
-        let axes = &topo.axes;
-        let order = grid_dissection([axes[0].cells, axes[1].cells], [axes[0].periodic, axes[1].periodic]);
-        PressureSystem::with_order(topo, how, Some(&order))
-    }
-
-    /// The system with a given elimination order of the cells (faer's minimum degree for `None`).
-    pub fn with_order(topo: Arc<Topology>, how: PressureSolve, order: Option<&[usize]>) -> PressureSystem {
+    /// On a mesh that stays put, `fixed` is its geometry: the values that it makes zero are
+    /// left out of the pattern, and the red and the black cells are dissected apart (at 256^2,
+    /// periodic: 4.0e8 -> 1.1e8 operations a factorisation, into two blocks; walls in x:
+    /// 2.5e8 -> 1.4e8).
+    pub fn new(topo: Arc<Topology>, how: PressureSolve, fixed: Option<&Geometry>) -> PressureSystem {
         let nc = topo.ncells();
-        let mut entries = Vec::new();
-        for inc in &topo.vertex_cells {
-            for (a, _) in inc.iter() {
-                for (b, _) in inc.iter() {
-                    entries.push((a, b));
-                }
-            }
-        }
-        let pattern = Pattern::from_entries(nc, entries);
-        let terms = Terms::new(&topo, &pattern);
+        let terms = Terms::scatter_order(&topo, fixed);
+        let pattern = Pattern::from_entries(nc, terms.iter().map(|t| (t.cells[0] as usize, t.cells[1] as usize)));
+        let terms = Terms::new(nc, terms, &pattern);
         let grid = Grid { extent: topo.axes.map(|a| a.cells), periodic: topo.axes.map(|a| a.periodic) };
+        let order = colour_dissection(grid.extent, grid.periodic, terms.terms.iter().map(|t| (t.cells[0] as usize, t.cells[1] as usize)));
         let smoother = (how == PressureSolve::Reuse).then(|| GaussSeidel::new(&pattern, grid));
         PressureSystem {
             smoother,
-            solver: SparseCholesky::with_order(pattern, order),
+            solver: SparseCholesky::with_order(pattern, Some(&order)),
             terms,
             rhs: vec![0.0; nc],
             how,
@@ -345,12 +351,18 @@ mod tests {
     use super::*;
     use crate::mesh::{Boundaries, Mesh, Side};
 
+    type Inputs = (PressureSystem, Geometry, f64, [Vec<f64>; 3], Vec3Field);
+
     /// The system of an `n[0] x n[1]` mesh of unit density and sound speed at acoustic Courant
     /// number `courant` (the Laplacian part beside K'^-1 grows as its square), with a pressure
     /// and a velocity that vary from cell to cell; periodic in x, walls in y.
-    fn system(n: [usize; 2], courant: f64, how: PressureSolve) -> (PressureSystem, Geometry, f64, [Vec<f64>; 3], Vec3Field) {
+    fn system(n: [usize; 2], courant: f64, how: PressureSolve) -> Inputs {
         let bounds = Boundaries { x: [Side::Periodic, Side::Periodic], y: [Side::Wall, Side::Wall] };
-        let mesh = Mesh::uniform(n[0], n[1], [[0.0, 1.0], [0.0, 0.7]], bounds);
+        system_on(Mesh::uniform(n[0], n[1], [[0.0, 1.0], [0.0, 0.7]], bounds), courant, how, true)
+    }
+
+    /// The same on a given mesh, pruned by its geometry where `prune`.
+    fn system_on(mesh: Mesh, courant: f64, how: PressureSolve, prune: bool) -> Inputs {
         let geom = Geometry::new(&mesh);
         let h = geom.spacing.iter().copied().fold(f64::INFINITY, f64::min);
         let dt = courant * h;
@@ -366,7 +378,7 @@ mod tests {
             mesh.topo.constraint[v].apply(&mut w);
             predictor.set(v, w);
         }
-        (PressureSystem::new(mesh.topo.clone(), how), geom, dt, [stiffness, p_old, vmass], predictor)
+        (PressureSystem::new(mesh.topo.clone(), how, prune.then_some(&geom)), geom, dt, [stiffness, p_old, vmass], predictor)
     }
 
     /// Below an acoustic Courant number of ~0.4 the sweep-preconditioned iteration reaches the
@@ -393,6 +405,36 @@ mod tests {
             assert_eq!(counts.factorisations, usize::from(most == 0), "{n:?} Courant {courant}: {counts:?}");
             assert!(counts.iterations <= most && (most == 0 || counts.iterations > 0), "{n:?} Courant {courant}: {counts:?}");
             assert!(err <= 1e-12 * scale, "{n:?} Courant {courant}: error {err:e} of {scale:e}");
+        }
+    }
+
+    /// On square cells (a spacing of 0.08, which the positions round) the values that couple
+    /// the red and the black cells are round-off of zero and left out: the solution is that of
+    /// the whole matrix to round-off, in a factor of far fewer operations; periodic, the two
+    /// colours are two blocks, solved side by side with the same bits on 1 and 2 threads.
+    /// Rectangular cells keep every value.
+    #[test]
+    fn square_cells_split_the_system_by_colour_with_the_same_solution() {
+        let periodic = [Side::Periodic, Side::Periodic];
+        let walls = [Side::Wall, Side::Wall];
+        for (x, extent, blocks, fewer) in [(periodic, 4.0, 2, 3.0), (walls, 4.0, 1, 1.4), (periodic, 3.0, 1, 1.0)] {
+            let mesh = || Mesh::uniform(50, 50, [[0.0, extent], [0.0, 4.0]], Boundaries { x, y: periodic });
+            let solve = |prune: bool, threads: usize| {
+                let (mut sys, geom, dt, [k, p, m], w) = system_on(mesh(), 2.0, PressureSolve::Direct, prune);
+                let mut out = vec![0.0; k.len()];
+                let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().expect("pool");
+                pool.install(|| sys.solve(&geom, dt, &k, &p, &m, &w, &mut out)).expect("positive definite");
+                (out, sys.solver.blocks(), sys.factor_size(), sys.solver.pattern().nnz())
+            };
+            let ((whole, one, full, nnz_full), (split, parts, pruned, nnz)) = (solve(false, 1), solve(true, 1));
+            assert_eq!(split, solve(true, 2).0, "x {x:?}, {extent} wide: 1 and 2 threads");
+            let scale = whole.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+            let err = whole.iter().zip(&split).fold(0.0f64, |a, (u, v)| a.max((u - v).abs()));
+            let label = format!("x {x:?}, {extent} wide");
+            assert!(err <= 1e-13 * scale, "{label}: {err:e} of {scale:e}");
+            assert_eq!((one, parts), (1, blocks), "{label}");
+            assert!(full.flops >= fewer * pruned.flops, "{label}: {full:?} against {pruned:?}");
+            assert_eq!(nnz == nnz_full, fewer == 1.0, "{label}: {nnz} of {nnz_full} values");
         }
     }
 

@@ -151,7 +151,7 @@ fn stream_function(snap: &Snapshot) -> Result<Vec<f64>, StudyError> {
         cell.x[c] = vs.iter().map(|&v| snap.u[0][v]).sum::<f64>() / 4.0;
         cell.y[c] = vs.iter().map(|&v| snap.u[1][v]).sum::<f64>() / 4.0;
     }
-    let mut projection = Projection::new(mesh, &geom, [false, false]).map_err(|_| {
+    let mut projection = Projection::new(mesh, &geom, [false, false], true).map_err(|_| {
         let place = flipmhd::error::Place::Solver("stream function");
         StudyError::Trouble(flipmhd::error::Trouble::new(place, "potential operator", f64::NAN, "not positive definite:"))
     })?;

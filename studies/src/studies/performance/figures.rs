@@ -136,10 +136,17 @@ fn speedup(f: &Findings) -> Figure {
         series.push(("ideal".into(), Series::reference("ideal 2", vec![(lo, 2.0), (hi, 2.0)])));
         // The probes as markers with their errors at both ends of the range, each in its own
         // colour (set apart sideways like the methods): as lines they would lie on the target's.
+        // A probe below twice its error (a busy machine) is drawn as its bound, as above.
         for (k, c) in f.ceilings.iter().enumerate() {
             let label = format!("this machine's second thread, {} probe ({} rounds; no cells)", c.family.probe_kind(), c.rounds);
-            let pts = vec![(lo, c.speedup.value), (hi, c.speedup.value)];
-            series.push((c.family.key().into(), Series::points(label, pts).errors(vec![c.speedup.se; 2]).color(2 + k)));
+            let (value, se) = (c.speedup.value, c.speedup.se);
+            let probe = if value.abs() < 2.0 * se {
+                let bound = value.abs() + 2.0 * se;
+                Series::upper_bounds(format!("{label}: upper bound (< 2 se)"), vec![(lo, bound), (hi, bound)])
+            } else {
+                Series::points(label, vec![(lo, value), (hi, value)]).errors(vec![se; 2])
+            };
+            series.push((c.family.key().into(), probe.color(2 + k)));
         }
     }
     let plot = LinePlot::new(
