@@ -109,7 +109,8 @@ impl LagrangeanPhase {
         }
     }
 
-    /// Advance `start` on `mesh` by one step into `lag` on the moved mesh `lag_mesh`.
+    /// Advance `start` on `mesh` by one step into `lag` on the moved mesh `lag_mesh`: the
+    /// steps of the module's list in order.
     #[allow(clippy::too_many_arguments)]
     pub fn advance(
         &mut self,
@@ -122,20 +123,38 @@ impl LagrangeanPhase {
         lag_geom: &mut Geometry,
         lag: &mut GridState,
     ) -> Result<(), Trouble> {
-        let topo = self.topo.clone();
         let dt = params.dt;
-        let field = physics.field;
         lag.copy_from(start);
-        for v in 0..topo.nvertices() {
-            let mut u = lag.u.get(v);
-            topo.constraint[v].apply(&mut u);
-            lag.u.set(v, u);
+        self.cell_state(physics, params, geom, start);
+        self.explicit_forces(physics, dt, geom, start);
+        self.implicit_pressure(geom, dt, start)?;
+        self.move_vertices(physics, dt, mesh, geom, start, lag_mesh, lag);
+        lag_geom.update(lag_mesh);
+        if let Some(c) = (0..self.topo.ncells()).find(|&c| !(lag_geom.volume[c] > 0.0)) {
+            let (i, j) = self.topo.cell_ij(c);
+            return Err(Trouble::new(Place::Cell { i, j }, "volume", lag_geom.volume[c], "non-positive"));
         }
-        self.u_old.copy_from(&lag.u);
+        if physics.field.any() {
+            self.faraday(physics, dt, geom, start, lag_mesh, lag_geom, lag);
+        }
+        if let (Some(res), Some(eta)) = (self.resistive.as_mut(), physics.eta) {
+            res.apply(lag_mesh, lag_geom, eta, dt, &mut lag.b, &mut lag.m);
+        }
+        self.internal_energy(dt, geom, start, lag_geom, lag);
+        check_cells(&self.topo, &lag.eint, &lag.b)
+    }
 
-        // Cell state at t^n: total pressure, stiffness and explicit stress.
+    /// The constrained velocity at t^n, and the cell state: total pressure, stiffness K' of the
+    /// implicit pressure, explicit stress (tension, shear) and magnetic energy.
+    fn cell_state(&mut self, physics: &Physics, params: StepParams, geom: &Geometry, start: &GridState) {
+        let topo = &*self.topo;
+        for v in 0..topo.nvertices() {
+            let mut u = start.u.get(v);
+            topo.constraint[v].apply(&mut u);
+            self.u_old.set(v, u);
+        }
+        let (dt, theta, field) = (params.dt, params.theta, physics.field);
         let lambda = physics.lambda.unwrap_or(0.0);
-        let theta = params.theta;
         let u_old = &self.u_old;
         (&mut self.ptot, &mut self.stiffness, &mut self.stress, &mut self.emag_old).into_par_iter().enumerate().for_each(
             |(c, (ptot, stiff, s, emag))| {
@@ -150,18 +169,21 @@ impl LagrangeanPhase {
                 *emag = 0.5 * b2 * vol;
                 let mut st = if field.in_plane() { stress::tension(b) } else { [[0.0; 2]; 3] };
                 if let Some(mu) = physics.mu {
-                    st = stress::add(st, stress::shear(&topo, geom, c, u_old, rho * mu));
+                    st = stress::add(st, stress::shear(topo, geom, c, u_old, rho * mu));
                 }
                 *s = st;
             },
         );
+    }
 
-        // Explicit vertex forces and the predictor w = u^n + dt M^-1 f.
+    /// Explicit vertex forces f (gravity, the stress, and the pressure when it is explicit)
+    /// and the predictor w = u^n + dt M^-1 f.
+    fn explicit_forces(&mut self, physics: &Physics, dt: f64, geom: &Geometry, start: &GridState) {
+        let topo = &*self.topo;
         let implicit = self.pressure.is_some();
-        let (stress, ptot) = (&self.stress, &self.ptot);
+        let (stress, ptot, u_old) = (&self.stress, &self.ptot, &self.u_old);
         let pred = &mut self.predictor;
-        let (px, rest) = (&mut pred.x, (&mut pred.y, &mut pred.z));
-        px.par_iter_mut().zip(rest.0.par_iter_mut()).zip(rest.1.par_iter_mut()).enumerate().for_each(|(v, ((wx, wy), wz))| {
+        (&mut pred.x, &mut pred.y, &mut pred.z).into_par_iter().enumerate().for_each(|(v, (wx, wy, wz))| {
             let m = start.vmass[v];
             let mut f = match physics.gravity {
                 Some(g) => [m * g[0], m * g[1], 0.0],
@@ -183,12 +205,12 @@ impl LagrangeanPhase {
                 w[d] = u_old.get(v)[d] + dt * f[d] / m;
             }
             topo.constraint[v].apply(&mut w);
-            *wx = w[0];
-            *wy = w[1];
-            *wz = w[2];
+            [*wx, *wy, *wz] = w;
         });
+    }
 
-        // Implicit total pressure.
+    /// The implicit total pressure p* (or the explicit one).
+    fn implicit_pressure(&mut self, geom: &Geometry, dt: f64, start: &GridState) -> Result<(), Trouble> {
         match self.pressure.as_mut() {
             Some(sys) => {
                 let t0 = Instant::now();
@@ -198,11 +220,25 @@ impl LagrangeanPhase {
             }
             None => self.pstar.copy_from_slice(&self.ptot),
         }
+        Ok(())
+    }
 
-        // New velocities, the energy-balance term of gravity, and the moved vertices.
-        let pstar = &self.pstar;
-        let predictor = &self.predictor;
-        let gravity = physics.gravity;
+    /// New velocities u^{n+1} = w + dt M^-1 D^T p*, the vertices moved with them, and the
+    /// energy-balance term of gravity.
+    #[allow(clippy::too_many_arguments)]
+    fn move_vertices(
+        &mut self,
+        physics: &Physics,
+        dt: f64,
+        mesh: &Mesh,
+        geom: &Geometry,
+        start: &GridState,
+        lag_mesh: &mut Mesh,
+        lag: &mut GridState,
+    ) {
+        let topo = &*self.topo;
+        let implicit = self.pressure.is_some();
+        let (pstar, predictor, u_old, gravity) = (&self.pstar, &self.predictor, &self.u_old, physics.gravity);
         for v in 0..topo.nvertices() {
             let m = start.vmass[v];
             let mut u = predictor.get(v);
@@ -219,49 +255,50 @@ impl LagrangeanPhase {
             lag_mesh.y[v] = mesh.y[v] + dt * u[1];
             // Positions move with u^{n+1}, the kinetic energy with the mean velocity: the
             // potential energy differs from the work of gravity by (dt/2) m g . du.
-            let uo = self.u_old.get(v);
+            let uo = u_old.get(v);
             self.gravity_work[v] = match gravity {
                 Some(g) => 0.5 * dt * m * (g[0] * (u[0] - uo[0]) + g[1] * (u[1] - uo[1])),
                 None => 0.0,
             };
         }
-        lag_geom.update(lag_mesh);
-        if let Some(c) = (0..topo.ncells()).find(|&c| !(lag_geom.volume[c] > 0.0)) {
-            let (i, j) = topo.cell_ij(c);
-            return Err(Trouble::new(Place::Cell { i, j }, "volume", lag_geom.volume[c], "non-positive"));
-        }
+    }
 
-        // Faraday's law and Eq. 19.
-        if field.any() {
-            let (bx, by, bz) = (&mut lag.b.x, &mut lag.b.y, &mut lag.b.z);
-            let (mx, my, mz) = (&mut lag.m.x, &mut lag.m.y, &mut lag.m.z);
-            let lag_mesh_ref: &Mesh = lag_mesh;
-            let u_new = &lag.u;
-            (bx, by, bz, mx, my, mz).into_par_iter().enumerate().for_each(|(c, (bx, by, bz, mx, my, mz))| {
-                let vs = &topo.cell_vertices[c];
-                let mut dz = [0.0; 4];
-                for k in 0..4 {
-                    dz[k] = dt * u_new.z[vs[k]];
-                }
-                let b = start.b.get(c);
-                let gphi = [start.m.x[c] - b[0], start.m.y[c] - b[1]];
-                let (bn, g) =
-                    faraday_cell(field, &geom.corner[c], geom.volume[c], lag_geom.volume[c], &lag_mesh_ref.corners(c), &dz, b, gphi);
-                *bx = bn[0];
-                *by = bn[1];
-                *bz = bn[2];
-                *mx = bn[0] + g[0];
-                *my = bn[1] + g[1];
-                *mz = bn[2];
-            });
-        }
-        if let (Some(res), Some(eta)) = (self.resistive.as_mut(), physics.eta) {
-            res.apply(lag_mesh, lag_geom, eta, dt, &mut lag.b, &mut lag.m);
-        }
-
-        // Internal energy from the work of the corner forces on the mean vertex velocity.
+    /// Faraday's law and Eq. 19 on the moved cells: B and M of the Lagrangean state.
+    #[allow(clippy::too_many_arguments)]
+    fn faraday(
+        &self,
+        physics: &Physics,
+        dt: f64,
+        geom: &Geometry,
+        start: &GridState,
+        lag_mesh: &Mesh,
+        lag_geom: &Geometry,
+        lag: &mut GridState,
+    ) {
+        let (topo, field) = (&*self.topo, physics.field);
+        let (bx, by, bz) = (&mut lag.b.x, &mut lag.b.y, &mut lag.b.z);
+        let (mx, my, mz) = (&mut lag.m.x, &mut lag.m.y, &mut lag.m.z);
         let u_new = &lag.u;
-        let (stress, emag_old, gw) = (&self.stress, &self.emag_old, &self.gravity_work);
+        (bx, by, bz, mx, my, mz).into_par_iter().enumerate().for_each(|(c, (bx, by, bz, mx, my, mz))| {
+            let vs = &topo.cell_vertices[c];
+            let mut dz = [0.0; 4];
+            for k in 0..4 {
+                dz[k] = dt * u_new.z[vs[k]];
+            }
+            let b = start.b.get(c);
+            let gphi = [start.m.x[c] - b[0], start.m.y[c] - b[1]];
+            let (bn, g) = faraday_cell(field, &geom.corner[c], geom.volume[c], lag_geom.volume[c], &lag_mesh.corners(c), &dz, b, gphi);
+            [*bx, *by, *bz] = bn;
+            [*mx, *my, *mz] = [bn[0] + g[0], bn[1] + g[1], bn[2]];
+        });
+    }
+
+    /// Internal energy (Eq. 4) from the work of the corner forces on the mean vertex velocity,
+    /// less the change of the cell's magnetic energy, plus its share of the work of gravity.
+    fn internal_energy(&self, dt: f64, geom: &Geometry, start: &GridState, lag_geom: &Geometry, lag: &mut GridState) {
+        let topo = &*self.topo;
+        let (stress, emag_old, gw, pstar, u_old) = (&self.stress, &self.emag_old, &self.gravity_work, &self.pstar, &self.u_old);
+        let (u_new, b_new) = (&lag.u, &lag.b);
         lag.eint.par_iter_mut().enumerate().for_each(|(c, e)| {
             let vs = &topo.cell_vertices[c];
             let a = &geom.corner[c];
@@ -278,13 +315,11 @@ impl LagrangeanPhase {
                 }
                 grav += gw[v] / topo.vertex_cells[v].len as f64;
             }
-            let b = lag.b.get(c);
+            let b = b_new.get(c);
             let emag_new = 0.5 * (b[0] * b[0] + b[1] * b[1] + b[2] * b[2]) * lag_geom.volume[c];
             let de = -dt * work - (emag_new - emag_old[c]) + grav;
             *e = start.eint[c] + de / start.cmass[c];
         });
-        check_cells(&topo, &lag.eint, &lag.b)?;
-        Ok(())
     }
 }
 
