@@ -92,10 +92,10 @@ fn parallelism(m: &Machine) -> String {
     if m.load_max <= 2.0 {
         format!(
             "the cases' own parallelism: a load average of at most {} on 2 cores, this study's threads included, leaves no \
-             room for other work, so a ratio below 2 is the share of the step that runs on one thread (the pressure \
-             factorisation and the triangular solves are sequential). The 2 virtual CPUs do not always give twice the \
-             throughput of one: in repeated checks two single-threaded CPU-bound processes side by side each ran at between \
-             55% and 100% of their speed alone (session 5), so a speed-up is bounded by the host as well as by the code",
+             room for other work, so a ratio below 2 is the share of the step that runs on one thread (each block of the \
+             implicit systems is factorised and solved on one thread at these sizes: two blocks side by side on the uniform \
+             flow's square cells, one for the pressure where walls couple the colours) and what the host gives a second \
+             thread (the machine probes below)",
             fixed(m.load_max, 2)
         )
     } else {
@@ -128,8 +128,9 @@ fn probe_text(f: &Findings) -> String {
          first cases of the plan) and split between the threads in fixed chunks: a compute-bound one (64 steps of a recurrence, \
          eight independent values at a time, on each of {} values, {} KiB that stay in the cache; {} repetitions) and a memory-bound one (the triad a = b + s c \
          over three arrays of {} values, {} MiB each; {} repetitions). Their speed-ups are what this machine's second thread \
-         gives arithmetic and streaming: the ceilings beside which the whole step's speed-up above is to be read. A step's \
-         phases that run on one thread (the pressure factorisation and the triangular solves) hold it below them.\n\n",
+         gives arithmetic and streaming: the ceilings beside which the whole step's speed-up above is to be read. What of a \
+         step runs on one thread (within each block of the implicit systems, the factorisation but for its largest dense \
+         updates, and the triangular solves) holds it below them.\n\n",
         f.ceilings.first().map_or(0, |x| x.rounds),
         c.0,
         c.0 * 8 / 1024,
@@ -464,6 +465,10 @@ fn pressure_text() -> String {
      preconditioned with a symmetric four-colour Gauss-Seidel sweep and no factor; elsewhere (the eddy) with the factor of \
      an earlier step's matrix, refactorising when a solve needs more than 4 iterations. The uniform flow of the scaling \
      cases solves it directly (a numeric factorisation every step), because there the iteration would start at its answer. \
+     On square cells of a Cartesian mesh the corner vectors of edge neighbours are orthogonal, so that the red cells (i + j \
+     even) couple only to red ones and the black to black, but along walls: those couplings are left out of the matrix, \
+     the cells are dissected colour by colour, and where the colours are independent (periodic) their two blocks are \
+     factorised and solved side by side (the projection's vertex operator splits the same way). \
      Counts over each whole run (start and warm-up included); the iterations are of either preconditioner. The eddy's \
      rounds solve alike, bit for bit, so only its first round is listed:\n\n"
         .into()
