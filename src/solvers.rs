@@ -177,8 +177,10 @@ pub struct SparseCholesky {
     cg_stack: MemBuffer,
 }
 
-/// Independent pieces of the matrix smaller than this stay in one block: a piece's own pass
-/// on the pool costs more than it saves below a few thousand unknowns.
+/// Independent pieces of the matrix smaller than this stay in one block: waking the pool for
+/// tiny pieces costs more than it saves. The 50 x 50 eddy's projection (two pieces of about
+/// 1250 vertices) takes 0.16-0.17 ms a step in two blocks on 2 threads against 0.22-0.24 ms in
+/// one (PPM, three interleaved pairs), with the same bits.
 pub const SPLIT_MIN: usize = 1024;
 
 /// A diagonal block of the matrix, factorised on its own: local unknown k is `unknowns[k]`.
