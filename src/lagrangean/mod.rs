@@ -124,7 +124,13 @@ impl LagrangeanPhase {
         lag: &mut GridState,
     ) -> Result<(), Trouble> {
         let dt = params.dt;
-        lag.copy_from(start);
+        // What the steps below do not overwrite: the masses (Lagrangean), and B and M without a field.
+        lag.vmass.copy_from_slice(&start.vmass);
+        lag.cmass.copy_from_slice(&start.cmass);
+        if !physics.field.any() {
+            lag.b.copy_from(&start.b);
+            lag.m.copy_from(&start.m);
+        }
         self.cell_state(physics, params, geom, start);
         self.explicit_forces(physics, dt, geom, start);
         self.implicit_pressure(geom, dt, start)?;
