@@ -35,15 +35,30 @@ fn names(m: Method, threads: usize) -> (String, String) {
     (format!("{}_{threads}t", m.key()), format!("{}, {threads} thread{}", m.label(), if threads == 1 { "" } else { "s" }))
 }
 
+/// The points (x, value, se) with their error bars, and those below twice their error (not a
+/// measurement, a busy machine's) as the bound |value| + 2 se in a series of their own, as the
+/// other studies draw theirs.
+fn with_bounds(col: String, label: String, pts: &[(f64, f64, f64)], style: impl Fn(Series) -> Series) -> Vec<(String, Series)> {
+    let (kept, bounded): (Vec<&(f64, f64, f64)>, Vec<_>) = pts.iter().partition(|p| !(p.1.abs() < 2.0 * p.2));
+    let mut out = Vec::new();
+    if !kept.is_empty() {
+        let (xy, se) = (kept.iter().map(|p| (p.0, p.1)).collect(), kept.iter().map(|p| p.2).collect());
+        out.push((col.clone(), style(Series::new(label.clone(), xy).errors(se))));
+    }
+    if !bounded.is_empty() {
+        let bounds = bounded.iter().map(|p| (p.0, p.1.abs() + 2.0 * p.2)).collect();
+        out.push((format!("{col}_bound"), style(Series::upper_bounds(format!("{label}: upper bound (< 2 se)"), bounds))));
+    }
+    out
+}
+
 fn cost(f: &Findings) -> Figure {
     let mut series = Vec::new();
     for m in [Method::Flip, Method::Ppm] {
         for t in [1, 2] {
-            let ladder = f.ladder(Family::Scaling, m, t);
-            let pts: Vec<(f64, f64)> = ladder.iter().map(|r| (r.cells as f64, r.step_s.value)).collect();
-            let se: Vec<f64> = ladder.iter().map(|r| r.step_s.se).collect();
+            let pts: Vec<_> = f.ladder(Family::Scaling, m, t).iter().map(|r| (r.cells as f64, r.step_s.value, r.step_s.se)).collect();
             let (col, label) = names(m, t);
-            series.push((col, Series::new(label, pts).errors(se).dash(dash(t)).color(color(m))));
+            series.extend(with_bounds(col, label, &pts, |s| s.dash(dash(t)).color(color(m))));
         }
     }
     // A guide of slope 1 through FLIP's smallest 2-thread point.
@@ -115,16 +130,7 @@ fn speedup(f: &Findings) -> Figure {
             .map(|s| ((s.n * s.n) as f64, s.speedup.value, s.speedup.se))
             .collect();
         pts.sort_by(|a, b| a.0.total_cmp(&b.0));
-        // A speed-up below twice its standard error is not a measurement: drawn as the bound
-        // |value| + 2 se, as the other studies draw theirs.
-        let (measured, bounded): (Vec<&(f64, f64, f64)>, Vec<_>) = pts.iter().partition(|p| !(p.1.abs() < 2.0 * p.2));
-        let (xy, se) = (measured.iter().map(|p| (p.0, p.1)).collect(), measured.iter().map(|p| p.2).collect());
-        series.push((m.key().to_string(), Series::new(m.label(), xy).errors(se).color(color(m))));
-        if !bounded.is_empty() {
-            let bounds = bounded.iter().map(|p| (p.0, p.1.abs() + 2.0 * p.2)).collect();
-            let label = format!("{}: upper bound (< 2 se)", m.label());
-            series.push((format!("{}_bound", m.key()), Series::upper_bounds(label, bounds).color(color(m))));
-        }
+        series.extend(with_bounds(m.key().to_string(), m.label().to_string(), &pts, |s| s.color(color(m))));
     }
     let xs: Vec<f64> = series.iter().flat_map(|(_, s)| s.data().iter().map(|p| p.0)).collect();
     let (lo, hi) = (xs.iter().copied().fold(f64::INFINITY, f64::min), xs.iter().copied().fold(0.0, f64::max));
