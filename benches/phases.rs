@@ -14,7 +14,7 @@ use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Samplin
 use flipmhd::diagnostics::{enstrophy, grid_totals, Diagnostics};
 use flipmhd::lagrangean::pressure::{PressureSolve, PressureSystem};
 use flipmhd::lagrangean::{LagrangeanPhase, StepParams};
-use flipmhd::mesh::{centroid, Geometry, Mesh};
+use flipmhd::mesh::{centroid, FixedGeometry, Geometry, Mesh};
 use flipmhd::projection::Projection;
 use flipmhd::scene::{file, resolve, Settings};
 use flipmhd::state::{GridState, Vec3Field};
@@ -149,7 +149,7 @@ fn pressure(c: &mut Criterion) {
         configure(&mut group, n);
         let f = fixture(n);
         let inputs = pressure_inputs(&f);
-        let mut sys = PressureSystem::new(f.mesh.topo.clone(), PressureSolve::Reuse, Some(&f.geom));
+        let mut sys = PressureSystem::new(f.mesh.topo.clone(), PressureSolve::Reuse, Some(FixedGeometry::of(&f.mesh, &f.geom)));
         let mut pstar = vec![0.0; f.mesh.ncells()];
         for threads in THREADS {
             let pool = pool(threads);
@@ -199,7 +199,8 @@ fn lagrangean(c: &mut Criterion) {
         let physics = &f.settings.physics;
         let (mut lag_mesh, mut lag_geom, mut lag) = (f.mesh.clone(), f.geom.clone(), f.grid.clone());
         for (name, theta) in [("phase", 1.0), ("rest", 0.0)] {
-            let mut phase = LagrangeanPhase::new(f.mesh.topo.clone(), physics, theta, PressureSolve::Reuse, Some(&f.geom));
+            let mut phase =
+                LagrangeanPhase::new(f.mesh.topo.clone(), physics, theta, PressureSolve::Reuse, Some(FixedGeometry::of(&f.mesh, &f.geom)));
             let params = StepParams { dt: f.dt, theta };
             for threads in THREADS {
                 let pool = pool(threads);

@@ -509,19 +509,36 @@ pub fn corner_vectors(p: &[[f64; 2]; 4]) -> [[f64; 2]; 4] {
     a
 }
 
-/// Whether corner vectors `a` and `b` are orthogonal but for the rounding of the vertex
-/// positions (`rounding`, [`Geometry::rounding`]) in the components that `free` keeps: on a
-/// square-celled Cartesian mesh, those of the two cells on either side of an edge at its
-/// vertices, whose product vanishes for the exact positions.
-pub fn orthogonal(a: [f64; 2], b: [f64; 2], free: [bool; 2], rounding: f64) -> bool {
-    let (mut dot, mut size) = (0.0f64, 0.0f64);
-    for d in 0..2 {
-        if free[d] {
-            dot += a[d] * b[d];
-            size += a[d].abs() + b[d].abs();
-        }
+/// The geometry of a mesh that stays put, with the rounding of its corner vectors' components
+/// (eps times the largest corner coordinate, periodic shifts included): what the implicit
+/// systems leave their zero couplings out by, once, when they are built.
+#[derive(Clone, Copy, Debug)]
+pub struct FixedGeometry<'a> {
+    pub geom: &'a Geometry,
+    rounding: f64,
+}
+
+impl<'a> FixedGeometry<'a> {
+    pub fn of(mesh: &Mesh, geom: &'a Geometry) -> FixedGeometry<'a> {
+        let reach = |c: usize| mesh.corners(c).iter().flatten().fold(0.0f64, |r, x| r.max(x.abs()));
+        FixedGeometry { geom, rounding: f64::EPSILON * crate::parallel::max_over(mesh.ncells(), 4096, reach) }
     }
-    dot.abs() <= 4.0 * rounding * size
+
+    /// Whether the corner vectors of cell `a.0` at its corner `a.1` and of cell `b.0` at `b.1`
+    /// are orthogonal but for the rounding of the vertex positions, in the components that
+    /// `free` keeps: on a square-celled Cartesian mesh, those of the two cells on either side
+    /// of an edge at its vertices, whose product vanishes for the exact positions.
+    pub fn orthogonal(&self, a: (usize, usize), b: (usize, usize), free: [bool; 2]) -> bool {
+        let (u, w) = (self.geom.corner[a.0][a.1], self.geom.corner[b.0][b.1]);
+        let (mut dot, mut size) = (0.0f64, 0.0f64);
+        for d in 0..2 {
+            if free[d] {
+                dot += u[d] * w[d];
+                size += u[d].abs() + w[d].abs();
+            }
+        }
+        dot.abs() <= 4.0 * self.rounding * size
+    }
 }
 
 /// Cell geometry of a mesh: volumes (areas per unit depth) and corner vectors.
@@ -531,15 +548,12 @@ pub struct Geometry {
     pub corner: Vec<[[f64; 2]; 4]>,
     /// Shortest edge of each cell (the length in the material Courant number).
     pub spacing: Vec<f64>,
-    /// The rounding of a corner vector's component: eps times the largest coordinate of a
-    /// corner (periodic shifts included).
-    pub rounding: f64,
 }
 
 impl Geometry {
     pub fn new(mesh: &Mesh) -> Geometry {
         let n = mesh.ncells();
-        let mut g = Geometry { volume: vec![0.0; n], corner: vec![[[0.0; 2]; 4]; n], spacing: vec![0.0; n], rounding: 0.0 };
+        let mut g = Geometry { volume: vec![0.0; n], corner: vec![[[0.0; 2]; 4]; n], spacing: vec![0.0; n] };
         g.update(mesh);
         g
     }
@@ -559,8 +573,6 @@ impl Geometry {
                 *h = m;
             },
         );
-        let reach = |c: usize| mesh.corners(c).iter().flatten().fold(0.0f64, |r, x| r.max(x.abs()));
-        self.rounding = f64::EPSILON * crate::parallel::max_over(mesh.ncells(), 4096, reach);
     }
 }
 
@@ -629,14 +641,15 @@ mod tests {
         for (extent, square) in [(4.0, true), (3.0, false)] {
             let m = Mesh::uniform(50, 50, [[0.0, extent], [0.0, 4.0]], periodic);
             let g = Geometry::new(&m);
+            let f = FixedGeometry::of(&m, &g);
             for j in 0..50 {
                 for i in 0..50 {
                     let (c, e, d) = (m.topo.cell(i, j), m.topo.cell((i + 1) % 50, j), m.topo.cell((i + 1) % 50, (j + 1) % 50));
                     // Cell c's corners 1 and 2 are e's 0 and 3, and c's corner 2 is d's 0.
-                    assert_eq!(orthogonal(g.corner[c][1], g.corner[e][0], [true, true], g.rounding), square, "({i}, {j})");
-                    assert_eq!(orthogonal(g.corner[c][2], g.corner[e][3], [true, true], g.rounding), square, "({i}, {j})");
-                    assert!(!orthogonal(g.corner[c][2], g.corner[d][0], [true, true], g.rounding), "({i}, {j})");
-                    assert!(!orthogonal(g.corner[c][1], g.corner[e][0], [true, false], g.rounding), "({i}, {j})");
+                    assert_eq!(f.orthogonal((c, 1), (e, 0), [true, true]), square, "({i}, {j})");
+                    assert_eq!(f.orthogonal((c, 2), (e, 3), [true, true]), square, "({i}, {j})");
+                    assert!(!f.orthogonal((c, 2), (d, 0), [true, true]), "({i}, {j})");
+                    assert!(!f.orthogonal((c, 1), (e, 0), [true, false]), "({i}, {j})");
                 }
             }
         }

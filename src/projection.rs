@@ -7,7 +7,7 @@
 //! space; one vertex of each null mode is pinned, which fixes the mean without perturbing B.
 //! The operator depends only on the geometry: it is factorised once on an Eulerian mesh.
 
-use crate::mesh::{orthogonal, Geometry, Mesh, Topology};
+use crate::mesh::{FixedGeometry, Geometry, Mesh, Topology};
 use crate::operators::{cell_gradient, vertex_flux};
 use crate::solvers::{colour_dissection, NotPositiveDefinite, Pattern, SparseCholesky};
 use crate::state::Vec3Field;
@@ -74,9 +74,8 @@ impl Projection {
                 n += 1;
             }
         }
-        let coupled = |c: usize, k: usize, l: usize| {
-            k == l || !fixed_mesh || !orthogonal(geom.corner[c][k], geom.corner[c][l], [true, true], geom.rounding)
-        };
+        let fixed = fixed_mesh.then(|| FixedGeometry::of(mesh, geom));
+        let coupled = |c: usize, k: usize, l: usize| k == l || !fixed.is_some_and(|f| f.orthogonal((c, k), (c, l), [true, true]));
         let mut couplings = Vec::new();
         for (c, vs) in topo.cell_vertices.iter().enumerate() {
             for k in 0..4 {

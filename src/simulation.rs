@@ -8,7 +8,7 @@ use crate::diagnostics::{enstrophy, Diagnostics, Totals};
 use crate::error::{Error, InputError, Place, Trouble};
 use crate::initial::hydrostatic_start;
 use crate::lagrangean::{LagrangeanPhase, StepParams};
-use crate::mesh::{convexity, Geometry, Mesh};
+use crate::mesh::{convexity, FixedGeometry, Geometry, Mesh};
 use crate::physics::Physics;
 use crate::projection::Projection;
 use crate::scene::file::Motion;
@@ -273,8 +273,13 @@ impl Simulation {
             None
         };
         let grid = GridState::new(mesh.ncells(), mesh.nvertices());
-        let phase =
-            LagrangeanPhase::new(mesh.topo.clone(), physics, settings.method.theta, settings.method.pressure_solve, fixed.then_some(&geom));
+        let phase = LagrangeanPhase::new(
+            mesh.topo.clone(),
+            physics,
+            settings.method.theta,
+            settings.method.pressure_solve,
+            fixed.then(|| FixedGeometry::of(&mesh, &geom)),
+        );
         let mut columns: Vec<String> = HISTORY_COLUMNS.iter().map(|s| s.to_string()).collect();
         columns.extend(scene.history_columns().iter().map(|s| s.to_string()));
         let diagnostics = Diagnostics::new(&mesh, settings.phi_dirichlet);

@@ -372,11 +372,6 @@ impl Block {
 }
 
 impl SparseCholesky {
-    /// Factorisation with faer's approximate-minimum-degree ordering.
-    pub fn new(pattern: Pattern) -> SparseCholesky {
-        SparseCholesky::with_order(pattern, None)
-    }
-
     /// Factorisation with a given elimination order (`order[k]` is the unknown eliminated k-th,
     /// a permutation of `0..n`), or faer's approximate minimum degree for `None`; each block
     /// keeps the order of its unknowns.
@@ -717,7 +712,7 @@ mod tests {
 
     fn laplacian(n: usize, shift: f64) -> SparseCholesky {
         let entries: Vec<(usize, usize)> = (1..n).map(|i| (i, i - 1)).collect();
-        let mut s = SparseCholesky::new(Pattern::from_entries(n, entries));
+        let mut s = SparseCholesky::with_order(Pattern::from_entries(n, entries), None);
         for i in 0..n {
             let d = s.pattern().position(i, i);
             s.values[d] = 2.0 + shift;

@@ -24,7 +24,7 @@ pub mod pressure;
 pub mod stress;
 
 use crate::error::{Place, Trouble};
-use crate::mesh::{Geometry, Mesh, Topology};
+use crate::mesh::{FixedGeometry, Geometry, Mesh, Topology};
 use crate::physics::Physics;
 use crate::state::{GridState, Vec3Field};
 use magnetic::{faraday_cell, Resistive};
@@ -60,7 +60,7 @@ pub struct LagrangeanPhase {
 }
 
 impl LagrangeanPhase {
-    pub fn new(topo: Arc<Topology>, physics: &Physics, theta: f64, solve: PressureSolve, fixed: Option<&Geometry>) -> LagrangeanPhase {
+    pub fn new(topo: Arc<Topology>, physics: &Physics, theta: f64, solve: PressureSolve, fixed: Option<FixedGeometry>) -> LagrangeanPhase {
         let nc = topo.ncells();
         let nv = topo.nvertices();
         let implicit = theta > 0.0 || physics.lambda.is_some();

@@ -18,7 +18,7 @@
 //! is refactorised when they take more than [`REFACTOR_AFTER`] iterations, and solved directly
 //! for a while where even a factor one step old is not close enough ([`Plan`]).
 
-use crate::mesh::{orthogonal, Geometry, Topology};
+use crate::mesh::{FixedGeometry, Geometry, Topology};
 use crate::parallel;
 pub use crate::scene::file::PressureSolve;
 use crate::solvers::gauss_seidel::{GaussSeidel, Grid};
@@ -68,15 +68,14 @@ impl Terms {
     /// Cartesian mesh the corner vectors of the cells on either side of an edge are orthogonal
     /// at its vertices, so that the red cells (i + j even) couple only to red ones, and the
     /// black to black, but along walls (there the constrained component drops out).
-    fn scatter_order(topo: &Topology, fixed: Option<&Geometry>) -> Vec<Term> {
+    fn scatter_order(topo: &Topology, fixed: Option<FixedGeometry>) -> Vec<Term> {
         let mut terms = Vec::new();
         for (v, inc) in topo.vertex_cells.iter().enumerate() {
             let fix = topo.constraint[v].fix;
             for k in 0..inc.len {
                 for l in 0..inc.len {
                     let (ck, cl) = (inc.cell[k], inc.cell[l]);
-                    let zero =
-                        |g: &Geometry| orthogonal(g.corner[ck][inc.corner[k]], g.corner[cl][inc.corner[l]], [!fix[0], !fix[1]], g.rounding);
+                    let zero = |g: FixedGeometry| g.orthogonal((ck, inc.corner[k]), (cl, inc.corner[l]), [!fix[0], !fix[1]]);
                     if ck >= cl && (ck == cl || !fixed.is_some_and(zero)) {
                         terms.push(Term {
                             vertex: v as u32,
@@ -193,7 +192,7 @@ impl PressureSystem {
     /// left out of the pattern, and the red and the black cells are dissected apart (at 256^2,
     /// periodic: 4.0e8 -> 1.1e8 operations a factorisation, into two blocks; walls in x:
     /// 2.5e8 -> 1.4e8).
-    pub fn new(topo: Arc<Topology>, how: PressureSolve, fixed: Option<&Geometry>) -> PressureSystem {
+    pub fn new(topo: Arc<Topology>, how: PressureSolve, fixed: Option<FixedGeometry>) -> PressureSystem {
         let nc = topo.ncells();
         let terms = Terms::scatter_order(&topo, fixed);
         let pattern = Pattern::from_entries(nc, terms.iter().map(|t| (t.cells[0] as usize, t.cells[1] as usize)));
@@ -378,7 +377,13 @@ mod tests {
             mesh.topo.constraint[v].apply(&mut w);
             predictor.set(v, w);
         }
-        (PressureSystem::new(mesh.topo.clone(), how, prune.then_some(&geom)), geom, dt, [stiffness, p_old, vmass], predictor)
+        (
+            PressureSystem::new(mesh.topo.clone(), how, prune.then(|| FixedGeometry::of(&mesh, &geom))),
+            geom,
+            dt,
+            [stiffness, p_old, vmass],
+            predictor,
+        )
     }
 
     /// Below an acoustic Courant number of ~0.4 the sweep-preconditioned iteration reaches the
